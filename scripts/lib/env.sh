@@ -56,25 +56,14 @@ _gw_apt_install() {
     _gw_quiet env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "$@"
 }
 
-_gw_have_libclang() {
-    # bindgen (clang-sys) honours LIBCLANG_PATH first, then the usual llvm directories and ld.so.cache.
-    if [[ -n "${LIBCLANG_PATH:-}" ]] && compgen -G "${LIBCLANG_PATH}/libclang*.so*" >/dev/null; then
-        return 0
-    fi
-    if compgen -G "/usr/lib/llvm-*/lib/libclang*.so*" >/dev/null; then
-        return 0
-    fi
-    if command -v ldconfig >/dev/null 2>&1 && ldconfig -p 2>/dev/null | grep -q 'libclang\(-[0-9.]*\)\?\.so'; then
-        return 0
-    fi
-    return 1
-}
+# shellcheck source=libclang.sh
+source "$REPO/scripts/lib/libclang.sh"
 
 _gw_ensure_libclang() {
-    _gw_have_libclang && return 0
+    gw_find_libclang >/dev/null && return 0
     _gw_apt_install libclang-dev || return 1
-    if ! _gw_have_libclang; then
-        _gw_err "libclang-dev installed but no libclang*.so found; set LIBCLANG_PATH"
+    if ! gw_find_libclang >/dev/null; then
+        _gw_err "libclang-dev installed but bindgen's libclang (libclang.so, libclang-N.so*) not found; set LIBCLANG_PATH"
         return 1
     fi
 }
