@@ -2,10 +2,45 @@
 
 use clap::{Parser, Subcommand};
 use guideway::error::{Error, Result};
-use guideway::output::csv::{write_atomic, write_csv, Recording};
+use guideway::output::csv::{write_atomic, write_csv_into, Recording};
+use guideway::output::write::{refuse_overwrite, write_into, TempFile};
 use guideway::Simulation;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+/// Exit status when standard output is a closed pipe (`guideway schema | head -c1`): 141, what
+/// a program killed by SIGPIPE reports, so that `set -o pipefail` sees the same as with other
+/// tools. Quiet: the reader went away on purpose.
+const EXIT_BROKEN_PIPE: u8 = 141;
+
+/// `print!` that never panics: a closed pipe ends the program quietly with
+/// [`EXIT_BROKEN_PIPE`]; any other failure (a full device) is an error naming standard output.
+macro_rules! out {
+    ($($t:tt)*) => { emit(format_args!($($t)*))? };
+}
+macro_rules! outln {
+    ($($t:tt)*) => { emit(format_args!("{}\n", format_args!($($t)*)))? };
+}
+
+fn emit(args: std::fmt::Arguments) -> Result<()> {
+    let mut o = std::io::stdout().lock();
+    match o.write_fmt(args).and_then(|_| o.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            // Every file is complete by the time anything is printed: nothing to clean up.
+            std::process::exit(EXIT_BROKEN_PIPE.into())
+        }
+        Err(e) => Err(Error::Usage(format!(
+            "cannot write to standard output: {e}"
+        ))),
+    }
+}
+
+/// `eprintln!` that never panics (stderr may be a closed pipe too).
+fn warn(msg: std::fmt::Arguments) {
+    let _ = writeln!(std::io::stderr(), "{msg}");
+}
 
 #[derive(Parser)]
 #[command(
@@ -141,13 +176,64 @@ enum Cmd {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = clean_up_on_signals(write_dirs(&cli.cmd)) {
+        warn(format_args!("warning: no clean-up on SIGINT/SIGTERM: {e}"));
+    }
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            warn(format_args!("error: {e}"));
             ExitCode::FAILURE
         }
     }
+}
+
+/// The folders a command writes files into.
+fn write_dirs(cmd: &Cmd) -> Vec<PathBuf> {
+    let parent = |p: &Path| {
+        p.parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+    };
+    match cmd {
+        Cmd::Simulate {
+            out, save_state, ..
+        } => {
+            let mut d = vec![out.clone()];
+            d.extend(save_state.as_deref().map(parent));
+            d
+        }
+        Cmd::Sweep { out, .. } => vec![out.clone()],
+        Cmd::Export { out, .. } | Cmd::Ssp { out, .. } | Cmd::Plot { out, .. } => {
+            vec![parent(out)]
+        }
+        Cmd::Check { .. } | Cmd::Schema | Cmd::Info { .. } | Cmd::Metrics { .. } => vec![],
+    }
+}
+
+/// On SIGINT or SIGTERM, remove this process's temporary files from `dirs` and exit with
+/// 128 + the signal number. The temporary files carry the process id in their names
+/// ([`guideway::output::write`]), so no list of them is kept: the folders are fixed from the
+/// command line before anything is written. A file created in the microseconds between the
+/// scan and the exit would stay; the guards remove every other one on error.
+fn clean_up_on_signals(dirs: Vec<PathBuf>) -> std::io::Result<()> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    if dirs.is_empty() {
+        return Ok(());
+    }
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
+    std::thread::Builder::new()
+        .name("signals".into())
+        .spawn(move || {
+            if let Some(sig) = signals.forever().next() {
+                let pid = std::process::id();
+                for d in &dirs {
+                    guideway::output::write::remove_own_temps(d, pid);
+                }
+                std::process::exit(128 + sig);
+            }
+        })?;
+    Ok(())
 }
 
 /// The sweep's cases as a `--cases` list file: row k is case k, values in the shortest form that
@@ -211,7 +297,7 @@ fn run(cli: Cli) -> Result<()> {
             };
             let spec = guideway::sweep::SweepSpec::from_args(&args)?;
             if print_cases {
-                print!("{}", case_list(&spec)?);
+                out!("{}", case_list(&spec)?);
                 return Ok(());
             }
             let rep = guideway::sweep::run_sweep(
@@ -222,22 +308,22 @@ fn run(cli: Cli) -> Result<()> {
                     stop_after: None,
                 },
             )?;
-            print!(
+            out!(
                 "{}",
                 std::fs::read_to_string(spec.out.join("summary.txt")).unwrap_or_default()
             );
             for f in &rep.files {
-                println!("wrote {}", f.display());
+                outln!("wrote {}", f.display());
             }
             Ok(())
         }
         Cmd::Check { model } => {
             let sim = Simulation::from_file(&model)?;
             for w in sim.warnings() {
-                eprintln!("warning: {w}");
+                warn(format_args!("warning: {w}"));
             }
             let s = sim.system();
-            println!(
+            outln!(
                 "{}: ok: \"{}\", {} nodes, {} DOFs ({} independent), {} elements, {} constraints, {} known events, {} output channels",
                 model.display(),
                 sim.title(),
@@ -257,7 +343,7 @@ fn run(cli: Cli) -> Result<()> {
             model_identifier,
         } => {
             let r = guideway::fmu::export(&model, &out, model_identifier.as_deref())?;
-            println!(
+            outln!(
                 "{}: model identifier {}, GUID {}, {} parameters, {} inputs, {} outputs, {} files, {} bytes, {:.1} ms",
                 r.fmu.display(),
                 r.model_identifier,
@@ -335,8 +421,15 @@ fn run(cli: Cli) -> Result<()> {
                 experiment: stop_time.map(|t| (0.0, Some(t))),
                 step_size,
             };
+            refuse_overwrite(
+                &out,
+                system
+                    .components
+                    .iter()
+                    .map(|c| ("one of its FMUs", c.fmu.as_path())),
+            )?;
             let r = ssp::write_ssp(&system, &out)?;
-            println!(
+            outln!(
                 "{}: {} components, {} connectors, {} connections, {} parameter values",
                 r.path.display(),
                 r.components,
@@ -347,7 +440,7 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Cmd::Info { fmu } => {
-            print!("{}", guideway::fmu::info(&fmu)?);
+            out!("{}", guideway::fmu::info(&fmu)?);
             Ok(())
         }
         Cmd::Metrics {
@@ -366,7 +459,7 @@ fn run(cli: Cli) -> Result<()> {
                 }
             };
             let chans = (!channels.is_empty()).then_some(channels.as_slice());
-            print!(
+            out!(
                 "{}",
                 guideway::metrics::metrics_report(&text, chans, None, to_m)?
             );
@@ -404,12 +497,16 @@ fn run(cli: Cli) -> Result<()> {
                     });
                 }
             }
+            refuse_overwrite(
+                &out,
+                results.iter().map(|r| ("one of its results", r.as_path())),
+            )?;
             guideway::output::plot::plot_xy(&out, &title, "time [s]", "", &series, None)?;
-            println!("wrote {}", out.display());
+            outln!("wrote {}", out.display());
             Ok(())
         }
         Cmd::Schema => {
-            println!(
+            outln!(
                 "{}",
                 serde_json::to_string_pretty(&guideway::model::schema())
                     .map_err(|e| Error::Usage(e.to_string()))?
@@ -422,14 +519,41 @@ fn run(cli: Cli) -> Result<()> {
 fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) -> Result<()> {
     let mut sim = Simulation::from_file(model)?;
     for w in sim.warnings() {
-        eprintln!("warning: {w}");
+        warn(format_args!("warning: {w}"));
     }
     std::fs::create_dir_all(out)
         .map_err(|e| Error::io(out, format!("cannot create the output directory: {e}")))?;
-    let probe = out.join(".guideway-write-test");
-    std::fs::write(&probe, b"")
-        .map_err(|e| Error::io(out, format!("the output directory is not writable: {e}")))?;
-    let _ = std::fs::remove_file(&probe);
+    // Nothing the run writes may be what it reads: the model, its data files, or (for the state
+    // file) one of the run's own files.
+    let plot_names = guideway::output::plot_files(&sim.model().outputs.plots, sim.file())?;
+    let csv = out.join("results.csv");
+    let summary_path = out.join("summary.txt");
+    let mut outputs = vec![csv.clone(), summary_path.clone()];
+    outputs.extend(plot_names.iter().map(|n| out.join(n)));
+    let base = model.parent().unwrap_or(Path::new("."));
+    let data: Vec<PathBuf> = sim.data_files().iter().map(|f| base.join(f)).collect();
+    let inputs = || {
+        std::iter::once(("the model", model)).chain(
+            data.iter()
+                .map(|d| ("a data file of the model", d.as_path())),
+        )
+    };
+    for o in &outputs {
+        refuse_overwrite(o, inputs())?;
+    }
+    if let Some(p) = save_state {
+        refuse_overwrite(p, inputs())?;
+        refuse_overwrite(
+            p,
+            outputs
+                .iter()
+                .map(|o| ("a file the run writes", o.as_path())),
+        )?;
+    }
+    // Made before the run: shows at once that the output folder (and the state file's) is
+    // writable.
+    let csv_tmp = TempFile::new(&csv)?;
+    let state_tmp = save_state.map(TempFile::new).transpose()?;
 
     let o = sim.model().options.clone();
     let started = std::time::Instant::now();
@@ -453,28 +577,25 @@ fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) ->
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
 
-    let csv = out.join("results.csv");
-    write_csv(&csv, &rec)?;
-    let plots = write_plots(&sim, &rec, out)?;
-    if let Some(p) = save_state {
+    write_csv_into(csv_tmp, &rec)?;
+    let plots = write_plots(&sim, &rec, out, &plot_names)?;
+    if let Some(tmp) = state_tmp {
         let text = serde_json::to_string_pretty(&sim.saved_state())
             .map_err(|e| Error::Usage(e.to_string()))?;
-        write_atomic(p, |w| w.write_all(text.as_bytes()))?;
+        write_into(tmp, |w| w.write_all(text.as_bytes()))?;
     }
     let stats = sim.stats();
     let summary = summary(&sim, &rec, wall, &stats);
-    write_atomic(&out.join("summary.txt"), |w| {
-        w.write_all(summary.as_bytes())
-    })?;
-    print!("{summary}");
-    println!(
+    write_atomic(&summary_path, |w| w.write_all(summary.as_bytes()))?;
+    out!("{summary}");
+    outln!(
         "wrote {} ({} samples x {} channels)",
         csv.display(),
         rec.time.len(),
         rec.names.len()
     );
     for p in plots {
-        println!("wrote {}", p.display());
+        outln!("wrote {}", p.display());
     }
     Ok(())
 }
@@ -558,24 +679,16 @@ fn summary(
     s
 }
 
-fn write_plots(sim: &Simulation, rec: &Recording, out: &Path) -> Result<Vec<PathBuf>> {
+/// The plots, into `out` under `names` (from [`guideway::output::plot_files`]).
+fn write_plots(
+    sim: &Simulation,
+    rec: &Recording,
+    out: &Path,
+    names: &[String],
+) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     let plots = &sim.model().outputs.plots;
-    for (k, p) in plots.iter().enumerate() {
-        let name = p.file.clone().unwrap_or_else(|| {
-            let slug: String = p
-                .title
-                .chars()
-                .map(|c| {
-                    if c.is_ascii_alphanumeric() {
-                        c.to_ascii_lowercase()
-                    } else {
-                        '_'
-                    }
-                })
-                .collect();
-            format!("plot{}_{}.svg", k + 1, slug.trim_matches('_'))
-        });
+    for ((k, p), name) in plots.iter().enumerate().zip(names) {
         for c in &p.channels {
             if !rec.names.contains(c) {
                 return Err(guideway::ModelError::new(
@@ -600,7 +713,7 @@ fn write_plots(sim: &Simulation, rec: &Recording, out: &Path) -> Result<Vec<Path
     }
     if plots.is_empty() && !rec.names.is_empty() {
         let chans: Vec<String> = rec.names.iter().take(4).cloned().collect();
-        let path = out.join("plot1.svg");
+        let path = out.join(&names[0]);
         let ylabel = units_label(sim, &chans);
         guideway::output::plot::plot_channels(&path, sim.title(), rec, &chans, &ylabel, false)?;
         written.push(path);

@@ -77,6 +77,7 @@ pub fn model_description_xml(model_path: &Path, model_identifier: Option<&str>) 
     let id = model_identifier
         .map(str::to_string)
         .unwrap_or_else(|| default_identifier(model_path));
+    check_identifier_length(&id)?;
     let bytes = std::fs::read(model_path).map_err(|e| Error::io(model_path, e))?;
     let text = String::from_utf8(bytes.clone()).map_err(|e| Error::io(model_path, e))?;
     let base = model_path
@@ -113,6 +114,7 @@ pub fn export_with_runtime(
         }
         None => default_identifier(model_path),
     };
+    check_identifier_length(&id)?;
     let bytes = std::fs::read(model_path).map_err(|e| Error::io(model_path, e))?;
     let text = String::from_utf8(bytes.clone()).map_err(|e| Error::io(model_path, e))?;
     let base = model_path
@@ -142,17 +144,20 @@ pub fn export_with_runtime(
         (format!("binaries/{PLATFORM}/{id}.so"), lib),
         (format!("resources/{MODEL_FILE}"), bytes),
     ];
-    for rel in sim.data_files() {
-        let inside = packed_path(&rel).ok_or_else(|| {
-            Error::Usage(format!(
-                "{}: data file {} must be a relative path inside the model's directory to be packed",
-                model_path.display(),
-                rel.display()
-            ))
-        })?;
-        let src = base.join(&rel);
-        let data = std::fs::read(&src).map_err(|e| Error::io(&src, e))?;
-        entries.push((format!("resources/{inside}"), data));
+    let data = data_entries(&sim, model_path, &base)?;
+    // The FMU never replaces what it is made from.
+    crate::output::write::refuse_overwrite(
+        out,
+        [("the model", model_path), ("the runtime library", runtime)]
+            .into_iter()
+            .chain(
+                data.iter()
+                    .map(|(_, src)| ("a data file of the model", src.as_path())),
+            ),
+    )?;
+    for (inside, src) in &data {
+        let bytes = std::fs::read(src).map_err(|e| Error::io(src, e))?;
+        entries.push((format!("resources/{inside}"), bytes));
     }
     entries.push((
         "documentation/index.html".into(),
@@ -178,17 +183,17 @@ pub fn export_with_runtime(
     })
 }
 
-/// Write the archive to a temporary name first, so that a failed export leaves no half FMU.
+/// Write the archive to a temporary file first (created exclusively, removed on any error), so
+/// that a failed export leaves no half FMU.
 fn write_zip(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<()> {
-    let tmp = out.with_extension("fmu.partial");
-    let file = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
-    let mut zip = zip::ZipWriter::new(file);
+    let tmp = crate::output::write::TempFile::new(out)?;
+    let mut zip = zip::ZipWriter::new(tmp.file());
     let text = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated);
     // The library is most of the bytes: the fastest deflate level packs it in a fraction of
     // the time of the default level, for a file a few per cent larger.
     let binary = text.compression_level(Some(1));
-    let io = |e: &dyn std::fmt::Display| Error::io(&tmp, e.to_string());
+    let io = |e: &dyn std::fmt::Display| Error::io(out, e.to_string());
     for (path, data) in entries {
         let opts = if path.starts_with("binaries/") {
             binary
@@ -199,7 +204,114 @@ fn write_zip(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<()> {
         zip.write_all(data).map_err(|e| io(&e))?;
     }
     zip.finish().map_err(|e| io(&e))?;
-    std::fs::rename(&tmp, out).map_err(|e| Error::io(out, e))
+    tmp.persist()
+}
+
+/// Longest model identifier, in bytes. It names `binaries/<platform>/<id>.so` (`.dylib`,
+/// `.dll` elsewhere), and one file name is at most 255 bytes on common file systems; importers
+/// also extract an FMU into a folder named after it. 200 leaves room for both.
+pub const MAX_IDENTIFIER: usize = 200;
+
+fn check_identifier_length(id: &str) -> Result<()> {
+    if id.len() > MAX_IDENTIFIER {
+        return Err(Error::Usage(format!(
+            "model identifier \"{}...\" is {} bytes long; at most {MAX_IDENTIFIER} (it names the FMU's binary, binaries/{PLATFORM}/<id>.so, and a file name is at most 255 bytes)",
+            &id[..32],
+            id.len()
+        )));
+    }
+    Ok(())
+}
+
+/// The data files of a model, by JSON path (`$.roughness[0].file`, ...), in model order.
+fn data_file_refs(sim: &Simulation) -> Vec<(String, PathBuf)> {
+    let m = sim.model();
+    let mut out = Vec::new();
+    for (k, r) in m.roughness.iter().enumerate() {
+        if let crate::model::Roughness::TableT { file: Some(f), .. }
+        | crate::model::Roughness::TableX { file: Some(f), .. } = r
+        {
+            out.push((format!("$.roughness[{k}].file"), PathBuf::from(f)));
+        }
+    }
+    for (k, f) in m.forces.iter().enumerate() {
+        if let crate::model::TimeFunction::Table { file: Some(f), .. } = &f.history {
+            out.push((format!("$.forces[{k}].history.file"), PathBuf::from(f)));
+        }
+    }
+    if let crate::model::Initial::File { file } = &m.initial {
+        out.push(("$.initial.file".into(), PathBuf::from(file)));
+    }
+    out
+}
+
+/// What to pack under `resources/`: (name inside, file to read), one entry per distinct name.
+/// The packed model reads its data files by the paths it names, relative to `resources/`, so a
+/// file's packed name is its path relative to the model's folder: `road.csv` and `./road.csv`
+/// are one file, packed once. Refused, naming the JSON path: a path leaving the folder (`..`,
+/// absolute, or a symlink whose target is outside it), the packer's own `model.json`, and two
+/// different files whose names differ only in case (one file on a case-insensitive system).
+fn data_entries(
+    sim: &Simulation,
+    model_path: &Path,
+    base: &Path,
+) -> Result<Vec<(String, PathBuf)>> {
+    let refuse = |json: &str, rel: &Path, why: &str| {
+        Error::from(crate::ModelError::new(
+            model_path.display().to_string(),
+            json,
+            format!("data file \"{}\" {why}", rel.display()),
+        ))
+    };
+    let root = base.canonicalize().map_err(|e| Error::io(base, e))?;
+    // (packed name, JSON path, source)
+    let mut packed: Vec<(String, String, PathBuf)> = Vec::new();
+    for (json, rel) in data_file_refs(sim) {
+        let inside = packed_path(&rel).ok_or_else(|| {
+            refuse(
+                &json,
+                &rel,
+                "must be a relative path inside the model's folder to be packed",
+            )
+        })?;
+        let src = base.join(&rel);
+        let real = src.canonicalize().map_err(|e| Error::io(&src, e))?;
+        if !real.starts_with(&root) {
+            return Err(refuse(
+                &json,
+                &rel,
+                &format!(
+                    "resolves to {}, outside the model's folder {} (a symlink?): it cannot be packed",
+                    real.display(),
+                    root.display()
+                ),
+            ));
+        }
+        if inside.eq_ignore_ascii_case(MODEL_FILE) {
+            return Err(refuse(
+                &json,
+                &rel,
+                &format!("would be packed as resources/{inside}, which is the packed model itself: rename it"),
+            ));
+        }
+        if let Some((name, other, _)) = packed
+            .iter()
+            .find(|(n, _, _)| n.eq_ignore_ascii_case(&inside))
+        {
+            if *name == inside {
+                continue; // the same file, named again
+            }
+            return Err(refuse(
+                &json,
+                &rel,
+                &format!(
+                    "and {other} (\"{name}\") differ only in case: they would be one file when the FMU is extracted on a case-insensitive file system"
+                ),
+            ));
+        }
+        packed.push((inside, json, src));
+    }
+    Ok(packed.into_iter().map(|(n, _, s)| (n, s)).collect())
 }
 
 /// A data file's path inside `resources/` (forward slashes), or `None` if it would leave it.

@@ -27,6 +27,8 @@ pub fn validate(m: &Model, file: &str) -> Result<(), ModelError> {
     if let Some(dt) = m.outputs.interval {
         pos("$.outputs.interval", dt)?;
     }
+    // Every plot file stays inside the output folder, clear of the program's own files.
+    crate::output::plot_files(&m.outputs.plots, file)?;
     if m.nodes.is_empty() {
         return Err(ModelError::new(
             file,

@@ -1,8 +1,7 @@
-//! Results files: written to a temporary file beside the target, then renamed, so that a run
-//! that fails or is interrupted never leaves a half-written results file behind.
+//! Results files, written through [`super::write`] so that a run that fails or is interrupted
+//! never leaves a half-written results file behind.
 
-use crate::error::{Error, Result};
-use std::io::Write;
+use crate::error::Result;
 use std::path::Path;
 
 /// Recorded samples: time and one value per channel.
@@ -21,44 +20,20 @@ impl Recording {
     }
 }
 
-/// Write `path` atomically: the content goes to `path.tmp-<pid>` and is renamed into place.
-pub fn write_atomic(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
-) -> Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        path.file_name()
-            .map(|f| f.to_string_lossy().into_owned())
-            .unwrap_or_default(),
-        std::process::id()
-    ));
-    let result = (|| -> std::io::Result<()> {
-        let f = std::fs::File::create(&tmp)?;
-        let mut w = std::io::BufWriter::new(f);
-        write(&mut w)?;
-        w.flush()?;
-        w.get_ref().sync_all()?;
-        Ok(())
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(Error::io(path, format!("cannot write: {e}")));
-    }
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::io(path, format!("cannot rename into place: {e}"))
-    })
-}
+pub use super::write::write_atomic;
 
 /// results.csv: `time` first, one column per channel, values with full precision (shortest
 /// representation that round-trips).
 pub fn write_csv(path: &Path, rec: &Recording) -> Result<()> {
-    write_atomic(path, |w| {
+    write_csv_into(super::write::TempFile::new(path)?, rec)
+}
+
+/// [`write_csv`] into a temporary file made beforehand (`simulate` makes it before the run, which
+/// shows early that the output folder is writable), renamed into place when complete.
+pub fn write_csv_into(tmp: super::write::TempFile, rec: &Recording) -> Result<()> {
+    use std::io::Write;
+    let mut w = std::io::BufWriter::new(tmp.file());
+    let r = (|| -> std::io::Result<()> {
         write!(w, "time")?;
         for n in &rec.names {
             write!(w, ",{n}")?;
@@ -71,8 +46,11 @@ pub fn write_csv(path: &Path, rec: &Recording) -> Result<()> {
             }
             writeln!(w)?;
         }
-        Ok(())
-    })
+        w.flush()
+    })();
+    drop(w);
+    r.map_err(|e| crate::error::Error::io(tmp.target(), format!("cannot write: {e}")))?;
+    tmp.persist()
 }
 
 /// Read a results.csv back (for `guideway metrics` and tests).
