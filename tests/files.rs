@@ -204,6 +204,23 @@ fn export_does_not_follow_a_planted_symlink_and_leaves_only_the_fmu() {
         names_in(&dir),
         ["data", "m.fmu", "m.fmu.partial", "m.json", "victim.txt"]
     );
+    // `ssp` the same.
+    std::os::unix::fs::symlink(&victim, dir.join("s.ssp.partial")).unwrap();
+    let o = run(&["ssp", "--fmu", s(&out), "-o", s(&dir.join("s.ssp"))]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
+    assert_eq!(
+        names_in(&dir),
+        [
+            "data",
+            "m.fmu",
+            "m.fmu.partial",
+            "m.json",
+            "s.ssp",
+            "s.ssp.partial",
+            "victim.txt"
+        ]
+    );
 }
 
 #[test]

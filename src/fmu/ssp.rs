@@ -363,10 +363,10 @@ pub fn write_ssp(system: &SspSystem, out: &Path) -> Result<SspReport> {
         .flatten()
         .filter(|v| ssd_kind(&v.causality).is_some())
         .count();
-    let tmp = out.with_extension("ssp.partial");
-    let io = |e: &dyn std::fmt::Display| Error::io(&tmp, e.to_string());
-    let file = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
-    let mut zip = zip::ZipWriter::new(file);
+    // Created exclusively (a planted symlink is not followed), removed on error.
+    let tmp = crate::output::write::TempFile::new(out)?;
+    let io = |e: &dyn std::fmt::Display| Error::io(out, e.to_string());
+    let mut zip = zip::ZipWriter::new(tmp.file());
     let deflated = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated);
     // FMUs are zips already: store them.
@@ -382,7 +382,7 @@ pub fn write_ssp(system: &SspSystem, out: &Path) -> Result<SspReport> {
         zip.write_all(&bytes).map_err(|e| io(&e))?;
     }
     zip.finish().map_err(|e| io(&e))?;
-    std::fs::rename(&tmp, out).map_err(|e| Error::io(out, e))?;
+    tmp.persist()?;
     Ok(SspReport {
         path: out.to_path_buf(),
         components: system.components.len(),
