@@ -282,6 +282,14 @@ fn run(cli: Cli) -> Result<()> {
             quiet,
             print_cases,
         } => {
+            // The sweep's own files never replace what it reads.
+            for f in ["cases.csv", "summary.txt", "journal.jsonl"] {
+                refuse_overwrite(
+                    &out.join(f),
+                    std::iter::once(("the model", model.as_path()))
+                        .chain(cases.as_deref().map(|c| ("the --cases list", c))),
+                )?;
+            }
             let args = guideway::sweep::SweepArgs {
                 model,
                 params,

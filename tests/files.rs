@@ -181,6 +181,29 @@ fn no_command_overwrites_its_own_input() {
     std::fs::write(&a, b"not really an FMU").unwrap();
     refused(&["ssp", "--fmu", s(&a), "-o", s(&a)], "one of its FMUs");
     assert_eq!(std::fs::read(&a).unwrap(), b"not really an FMU");
+    // A sweep whose output folder holds its --cases list under the name of its own table.
+    let sw = dir.join("sw");
+    std::fs::create_dir_all(&sw).unwrap();
+    let cases = sw.join("cases.csv");
+    std::fs::write(&cases, "options.speed\n528.0\n").unwrap();
+    refused(
+        &[
+            "sweep",
+            s(&model),
+            "--cases",
+            s(&cases),
+            "--metric",
+            "max_abs(body.y)",
+            "--out",
+            s(&sw),
+            "--quiet",
+        ],
+        "the --cases list",
+    );
+    assert_eq!(
+        std::fs::read_to_string(&cases).unwrap(),
+        "options.speed\n528.0\n"
+    );
     assert_eq!(std::fs::read(&model).unwrap(), before);
     assert_eq!(std::fs::read(&data).unwrap(), data_before);
 }
