@@ -97,20 +97,21 @@ fn sinusoids_give_the_closed_form_iso_2631_quantities() {
         let k1 = time.iter().position(|&t| (t - t1).abs() < 1e-9).unwrap();
         let last = time.len() - 1;
         let t2 = time[last];
-        // The linear hold over a step of a sinusoid loses (ωh)²/12 of its amplitude, and the
-        // integrals' rule (a_w linear over the step) as much again: to leading order, mean
-        // squares are low by 4 (ωh)²/12 and fourth powers by 8 (ωh)²/12, the running mean square
-        // by at most about 2, the weighted signal by at most 1. Bounds: those, 5-25 % over.
+        // The linear hold over a step of a sinusoid loses (ωh)²/12 of its amplitude; the
+        // integrals follow the filter's trajectory (error O((ωh)⁴)): to leading order, mean
+        // squares are low by 2 (ωh)²/12, fourth powers by 4 (ωh)²/12, the weighted signal and
+        // MTVV by 1 (plus the sampling of its maximum at the steps: 1.13 at 1 Hz). Bounds:
+        // those, 5-10 % over.
         let hold = (c.om * h).powi(2) / 12.0;
         let rel = |got: f64, want: f64| (got - want).abs() / want;
 
         // Windowed quantities from the cumulative outputs (the start transient is before t1).
         let ms = (aw[last].powi(2) * t2 - aw[k1].powi(2) * t1) / (t2 - t1);
         let e = rel(ms, c.window_mean_square(t1, t2));
-        assert!(e < 4.2 * hold, "{f} Hz {dir}: mean square off by {e:e}");
+        assert!(e < 2.1 * hold, "{f} Hz {dir}: mean square off by {e:e}");
         let q = vdv[last].powi(4) - vdv[k1].powi(4);
         let e = rel(q, c.window_fourth(t1, t2));
-        assert!(e < 8.4 * hold, "{f} Hz {dir}: fourth power off by {e:e}");
+        assert!(e < 4.2 * hold, "{f} Hz {dir}: fourth power off by {e:e}");
 
         // Instantaneous values at every sample of the window.
         let weighted = column(&rec, "seat.weighted");
@@ -124,7 +125,7 @@ fn sinusoids_give_the_closed_form_iso_2631_quantities() {
             );
             let e = rel(running[k].powi(2), c.running_mean_square(time[k]));
             assert!(
-                e < 2.5 * hold,
+                e < 2.1 * hold,
                 "{f} Hz {dir} t = {}: running ms off by {e:e}",
                 time[k]
             );
@@ -132,10 +133,42 @@ fn sinusoids_give_the_closed_form_iso_2631_quantities() {
         let mtvv = column(&rec, "seat.mtvv")[last];
         let e = rel(mtvv, c.mtvv());
         assert!(
-            e < 1.5 * hold,
+            e < 1.25 * hold,
             "{f} Hz {dir}: MTVV {mtvv} vs {}: {e:e}",
             c.mtvv()
         );
+    }
+}
+
+/// The documented error of a_w (and VDV): the hold's (ωh)²/12, low, and not twice that. At 20
+/// and 80 Hz with h = 1e-4 the windowed rms and the fourth root of the windowed fourth-power
+/// integral are low by (ωh)²/12 within 5 % of it (the next terms are O((ωh)⁴), 1e-4 of it).
+#[test]
+fn a_w_and_vdv_carry_the_hold_error_and_no_more() {
+    let (end, t1, h) = (20.0, 10.0, 1e-4);
+    for f in [20.0, 80.0] {
+        let rec = sim(&sine_model(f, "z", end, h, 0.01)).run(|_| {}).unwrap();
+        let c = Closed::new(Weighting::Wk, f, 1.0);
+        let (time, aw, vdv) = (&rec.time, column(&rec, "seat.aw"), column(&rec, "seat.vdv"));
+        let k1 = time.iter().position(|&t| (t - t1).abs() < 1e-9).unwrap();
+        let last = time.len() - 1;
+        let t2 = time[last];
+        let hold = (c.om * h).powi(2) / 12.0;
+        let rms = ((aw[last].powi(2) * t2 - aw[k1].powi(2) * t1) / (t2 - t1)).sqrt();
+        let e_rms = rms / c.window_mean_square(t1, t2).sqrt() - 1.0;
+        let q = vdv[last].powi(4) - vdv[k1].powi(4);
+        let e_vdv = (q / c.window_fourth(t1, t2)).powf(0.25) - 1.0;
+        eprintln!(
+            "{f} Hz: rms error {:.4} x (wh)^2/12, fourth-root error {:.4} x",
+            e_rms / hold,
+            e_vdv / hold
+        );
+        for (what, e) in [("a_w", e_rms), ("VDV", e_vdv)] {
+            assert!(
+                (e / hold + 1.0).abs() < 0.05,
+                "{f} Hz: {what} off by {e:e}, the hold's error is -{hold:e}"
+            );
+        }
     }
 }
 
@@ -189,9 +222,9 @@ fn meter_agrees_with_post_processing_of_the_recorded_acceleration() {
 fn communication_step_changes_the_meter_only_by_the_hold() {
     // An FMU master's step decides where the integrator shortens its steps; the meter follows
     // the integrator's steps, so its result moves only at the level of the hold error.
-    // Bound: the rms hold-and-rule error, 2 (ωh)²/12, at 16 Hz (Wk's weight is at 4-16 Hz).
+    // Bound: the rms hold error, (ωh)²/12, at 16 Hz (Wk's weight is at 4-16 Hz).
     let h = 5e-4;
-    let bound = 2.0 * (2.0 * PI * 16.0 * h).powi(2) / 12.0;
+    let bound = (2.0 * PI * 16.0 * h).powi(2) / 12.0;
     let a = sim(&quarter_car(2e-3, h)).run(|_| {}).unwrap();
     let b = sim(&quarter_car(1.7e-3, h)).run(|_| {}).unwrap();
     let (x, y) = (last(&a, "seat.aw"), last(&b, "seat.aw"));

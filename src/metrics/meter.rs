@@ -14,8 +14,13 @@
 //! Quantities (ISO 2631-1:1997 clause 6), for the weighted signal a_w(t) from the start t0:
 //! overall `a_w = sqrt(1/T ∫ a_w² dt)` (eq. 1), running rms with integration time τ, exponential
 //! form `sqrt(1/τ ∫ a_w²(t') e^((t' − t)/τ) dt')` (eq. 3), MTVV = its maximum so far (eq. 4), VDV
-//! `(∫ a_w⁴ dt)^(1/4)` (eq. 5). The integrals take a_w² (and a_w⁴) between the step's end values
-//! as for a linear a_w, exactly; that is second order in the step.
+//! `(∫ a_w⁴ dt)^(1/4)` (eq. 5). The integrals follow the filter's own trajectory over the step:
+//! a_w at the step's ends and at its midpoint (the state advanced exactly for half the step),
+//! Simpson's rule for ∫ a_w² and ∫ a_w⁴, and the exponential mean exactly for a² quadratic
+//! through those three values. Their error is O((ωh)⁴), so a_w, the running rms, MTVV and VDV
+//! all carry the hold's relative error (ωh)²/12 and nothing more to leading order. (Integrating
+//! the square of the linear interpolant of a_w between the step's ends instead, as before
+//! 2026-12, lost a second (ωh)²/12.)
 //!
 //! Every weighting ends in the strictly proper 100 Hz (Wf: 0.63 Hz) low-pass, so the filter has
 //! no direct feedthrough: the meter's outputs at a time are functions of its state alone.
@@ -96,10 +101,52 @@ pub struct MeterState {
 }
 
 /// The exact step of the filter for one step length h and a linear input: row i of
-/// `[Φ | Γ0 | Γ1]` in `rows[i * (n + 2)..]`, so that a step is one pass without allocation.
+/// `[Φ | Γ0 | Γ1]` in `rows[i * (n + 2)..]`, so that a step is one pass without allocation;
+/// `half` the same for the step's first half (the state at the midpoint, for the integrals);
+/// `ms` the weights of the exponential running mean square (see [`running_weights`]).
 #[derive(Debug, Clone)]
 struct Discrete {
     rows: Vec<f64>,
+    half: Vec<f64>,
+    ms: [f64; 4],
+}
+
+/// Weights `[e^(-r), w0, wm, w1]`, `r = h/τ`, of the exponential mean square over one step:
+/// `(1/τ) ∫₀ʰ e^((s−h)/τ) p(s) ds` exactly for `p` quadratic through `p0`, `pm`, `p1` at the
+/// start, midpoint and end (Simpson's weights `h/6τ (1, 4, 1)` as `r -> 0`).
+fn running_weights(r: f64) -> [f64; 4] {
+    // nu_j = r ∫₀¹ e^(-r y) y^j dy, j = 0, 1, 2: by the series for small r (the recursion
+    // below cancels there), else by parts: nu_j = -e^(-r) + (j / r) nu_(j-1).
+    let decay = (-r).exp();
+    let nu = if r < 0.5 {
+        let mut nu = [0.0; 3];
+        for (j, n) in nu.iter_mut().enumerate() {
+            let mut term = r; // r (-r)^m / m!
+            let mut sum = 0.0;
+            for m in 0..30 {
+                sum += term / (j + m + 1) as f64;
+                term *= -r / (m + 1) as f64;
+            }
+            *n = sum;
+        }
+        nu
+    } else {
+        let nu0 = -(-r).exp_m1();
+        let nu1 = -decay + nu0 / r;
+        let nu2 = -decay + 2.0 * nu1 / r;
+        [nu0, nu1, nu2]
+    };
+    // Moments of x = 1 − y: mu_k = r ∫₀¹ e^(−r(1−x)) x^k dx.
+    let mu0 = nu[0];
+    let mu1 = nu[0] - nu[1];
+    let mu2 = nu[0] - 2.0 * nu[1] + nu[2];
+    // Lagrange basis on 0, 1/2, 1: 2(x − 1/2)(x − 1), −4x(x − 1), 2x(x − 1/2).
+    [
+        decay,
+        2.0 * mu2 - 3.0 * mu1 + mu0,
+        -4.0 * (mu2 - mu1),
+        2.0 * mu2 - mu1,
+    ]
 }
 
 /// Step lengths whose discretization is kept (a run uses few: the step, and the shortened
@@ -211,10 +258,11 @@ impl Meter {
         }
     }
 
-    fn discrete(&mut self, h: f64) -> &Discrete {
+    /// The cache slot holding the discretization for step `h`.
+    fn discrete(&mut self, h: f64) -> usize {
         let key = h.to_bits();
         if let Some(i) = self.cache.iter().position(|(k, _)| *k == key) {
-            return &self.cache[i].1;
+            return i;
         }
         // z = [x, u, Δu] with u linear over the step: in the time s/h, z' = M z.
         let n = self.order();
@@ -222,12 +270,19 @@ impl Meter {
         m.view_mut((0, 0), (n, n)).copy_from(&(&self.a * h));
         m.view_mut((0, n), (n, 1)).copy_from(&(&self.b * h));
         m[(n, n + 1)] = 1.0;
+        // Each by its own exponential (squaring the half step's would round Φ differently).
+        let e_half = (&m * 0.5).exp();
         let e = m.exp();
-        let d = Discrete {
-            rows: (0..n)
+        let rows = |e: &DMatrix<f64>| -> Vec<f64> {
+            (0..n)
                 .flat_map(|i| (0..n + 2).map(move |j| (i, j)))
                 .map(|(i, j)| e[(i, j)])
-                .collect(),
+                .collect()
+        };
+        let d = Discrete {
+            rows: rows(&e),
+            half: rows(&e_half),
+            ms: running_weights(h / self.tau),
         };
         let slot = if self.cache.len() < CACHE {
             self.cache.push((key, d));
@@ -238,7 +293,7 @@ impl Meter {
             self.next_slot = (s + 1) % CACHE;
             s
         };
-        &self.cache[slot].1
+        slot
     }
 
     /// Advance `st` to `t1`, where the input is `u1` (linear in between).
@@ -252,7 +307,8 @@ impl Meter {
         let n = self.order();
         let mut x1 = std::mem::take(&mut self.x_next);
         x1.clear();
-        let d = self.discrete(h);
+        let slot = self.discrete(h);
+        let d = &self.cache[slot].1;
         for row in d.rows.chunks_exact(n + 2) {
             let mut acc = row[n] * u0 + row[n + 1] * (u1 - u0);
             for (p, x) in row[..n].iter().zip(&st.x) {
@@ -261,19 +317,24 @@ impl Meter {
             x1.push(acc);
         }
         let y1 = self.c.iter().zip(&x1).map(|(c, x)| c * x).sum::<f64>();
-        let (p0, p1) = (y0 * y0, y1 * y1);
-        st.int2 += h * (p0 + y0 * y1 + p1) / 3.0;
-        st.int4 += h * (p0 * p0 + p0 * y0 * y1 + p0 * p1 + y0 * y1 * p1 + p1 * p1) / 5.0;
-        // Exponential mean of a² taken linear over the step, exactly.
-        let r = h / self.tau;
-        let one_minus_alpha = -(-r).exp_m1();
-        let ramp = if r < 1e-4 {
-            r / 2.0 - r * r / 6.0 + r * r * r / 24.0
-        } else {
-            1.0 - one_minus_alpha / r
-        };
-        st.mean_square =
-            (1.0 - one_minus_alpha) * st.mean_square + one_minus_alpha * p0 + (p1 - p0) * ramp;
+        // The weighted value at the midpoint, from the filter's exact trajectory (the input is
+        // u0 + Δu s/h there as well): the integrals then see a_w itself, not its linear
+        // interpolant between the step's ends, which would lose a second (ωh)²/12 of the rms.
+        let mut ym = 0.0;
+        for (row, c) in d.half.chunks_exact(n + 2).zip(self.c.iter()) {
+            let mut acc = row[n] * u0 + row[n + 1] * (u1 - u0);
+            for (p, x) in row[..n].iter().zip(&st.x) {
+                acc += p * x;
+            }
+            ym += c * acc;
+        }
+        let [decay, w0, wm, w1] = d.ms;
+        let (p0, pm, p1) = (y0 * y0, ym * ym, y1 * y1);
+        // Simpson's rule: error O((ωh)⁴), far below the hold's (ωh)²/12.
+        st.int2 += h * (p0 + 4.0 * pm + p1) / 6.0;
+        st.int4 += h * (p0 * p0 + 4.0 * pm * pm + p1 * p1) / 6.0;
+        // Exponential mean of a² taken quadratic over the step, exactly.
+        st.mean_square = decay * st.mean_square + w0 * p0 + wm * pm + w1 * p1;
         st.mtvv = st.mtvv.max(st.mean_square.max(0.0).sqrt());
         std::mem::swap(&mut st.x, &mut x1);
         self.x_next = x1;
