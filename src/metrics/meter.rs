@@ -284,7 +284,7 @@ impl Meter {
             half: rows(&e_half),
             ms: running_weights(h / self.tau),
         };
-        let slot = if self.cache.len() < CACHE {
+        if self.cache.len() < CACHE {
             self.cache.push((key, d));
             self.cache.len() - 1
         } else {
@@ -292,8 +292,7 @@ impl Meter {
             self.cache[s] = (key, d);
             self.next_slot = (s + 1) % CACHE;
             s
-        };
-        slot
+        }
     }
 
     /// Advance `st` to `t1`, where the input is `u1` (linear in between).
