@@ -11,9 +11,11 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 pub mod abm;
+pub mod central_difference;
 pub mod dormand_prince;
 pub mod driver;
 pub mod generalized_alpha;
+pub mod hht;
 pub mod implicit;
 mod multistep;
 pub mod newmark;
@@ -161,7 +163,9 @@ pub enum Method {
         /// Default 0.5. gamma > 1/2 adds algorithmic damping (and drops the order to 1).
         #[serde(default = "default_gamma")]
         gamma: f64,
-        /// Default 0.25. Unconditionally stable for 2 beta >= gamma >= 1/2.
+        /// Default 0.25. Unconditionally stable for 2 beta >= gamma >= 1/2; beta = 0 with
+        /// gamma = 1/2 is the central difference method (stable for omega h < 2; the forces are
+        /// still taken at v_{n+1}, by Newton: `central_difference` is the explicit form).
         #[serde(default = "default_beta")]
         beta: f64,
     },
@@ -192,6 +196,16 @@ pub enum Method {
         #[serde(default)]
         h_min: Option<f64>,
     },
+    /// Central difference, explicit (Newmark gamma = 1/2, beta = 0 with the mass matrix the only
+    /// thing inverted), order 2, stable for omega h < 2.
+    CentralDifference,
+    /// HHT-alpha (Hilber, Hughes and Taylor 1977), order 2, unconditionally stable; spectral
+    /// radius at infinite frequency (1 + alpha)/(1 - alpha).
+    Hht {
+        /// In [-1/3, 0] (default -0.05; 0 = trapezoid, -1/3 = most damping).
+        #[serde(default = "default_hht_alpha")]
+        alpha: f64,
+    },
 }
 
 fn default_order() -> u32 {
@@ -202,6 +216,9 @@ fn default_gamma() -> f64 {
 }
 fn default_beta() -> f64 {
     0.25
+}
+fn default_hht_alpha() -> f64 {
+    -0.05
 }
 fn default_rho_inf() -> f64 {
     0.8
@@ -235,6 +252,8 @@ impl Method {
             } => Box::new(dormand_prince::DormandPrince::new(
                 rtol, atol, h_init, h_min,
             )),
+            Method::CentralDifference => Box::new(central_difference::CentralDifference::default()),
+            Method::Hht { alpha } => Box::new(hht::hht(alpha)),
         }
     }
 
@@ -248,7 +267,7 @@ impl Method {
             }
         };
         match *self {
-            Method::Euler | Method::Rk4 | Method::Trapezoid => Ok(()),
+            Method::Euler | Method::Rk4 | Method::Trapezoid | Method::CentralDifference => Ok(()),
             Method::Abm { order } | Method::Nordsieck { order } => {
                 if (1..=5).contains(&order) {
                     Ok(())
@@ -258,7 +277,19 @@ impl Method {
             }
             Method::Newmark { gamma, beta } => {
                 pos("gamma", gamma)?;
-                pos("beta", beta)
+                // beta = 0 is the central difference method (explicit in q).
+                if beta.is_finite() && beta >= 0.0 {
+                    Ok(())
+                } else {
+                    Err(format!("beta: must be >= 0, got {beta}"))
+                }
+            }
+            Method::Hht { alpha } => {
+                if (-1.0 / 3.0..=0.0).contains(&alpha) {
+                    Ok(())
+                } else {
+                    Err(format!("alpha: must be in [-1/3, 0], got {alpha}"))
+                }
             }
             Method::GeneralizedAlpha { rho_inf } => {
                 if (0.0..=1.0).contains(&rho_inf) {

@@ -237,6 +237,16 @@ fn observed_order_of_every_fixed_step_method() {
         ),
         (Method::GeneralizedAlpha { rho_inf: 0.8 }, base.to_vec()),
         (Method::GeneralizedAlpha { rho_inf: 0.0 }, base.to_vec()),
+        (Method::CentralDifference, base.to_vec()),
+        (
+            Method::Newmark {
+                gamma: 0.5,
+                beta: 0.0,
+            },
+            base.to_vec(),
+        ),
+        (Method::Hht { alpha: -0.05 }, base.to_vec()),
+        (Method::Hht { alpha: -1.0 / 3.0 }, base.to_vec()),
     ];
     for order in 1..=5 {
         cases.push((Method::Abm { order }, base.to_vec()));
@@ -434,7 +444,31 @@ fn period_error_and_damping_match_amplification_matrix() {
             ga(0.3).alpha_m,
             ga(0.3).alpha_f,
         ),
+        // Central difference, implicit (Newmark) and explicit form: undamped, the same matrix.
+        (
+            Method::Newmark {
+                gamma: 0.5,
+                beta: 0.0,
+            },
+            0.5,
+            0.0,
+            0.0,
+            0.0,
+        ),
+        (Method::CentralDifference, 0.5, 0.0, 0.0, 0.0),
     ];
+    // HHT from Hilber, Hughes and Taylor's own parameters (not from `hht::params`):
+    // gamma = (1 - 2 alpha)/2, beta = (1 - alpha)^2/4, forces weighted by 1 + alpha at n+1.
+    let mut cases = cases;
+    for alpha in [-0.05, -0.15, -0.3, -1.0 / 3.0] {
+        cases.push((
+            Method::Hht { alpha },
+            0.5 * (1.0 - 2.0 * alpha),
+            0.25 * (1.0 - alpha) * (1.0 - alpha),
+            0.0,
+            -alpha,
+        ));
+    }
     for (method, gamma, beta, am, af) in cases {
         for wh in [0.1, 0.5] {
             let h = wh / w;
@@ -478,8 +512,13 @@ fn period_error_and_damping_match_amplification_matrix() {
                     (rho - 1.0).abs() < 1e-12 && (decay - 1.0).abs() < tol,
                     "{method:?}: rho {rho}"
                 );
-                if beta == 0.25 {
-                    let closed = PI * h / (0.5 * w * h).atan();
+                // Central difference: sin(w_bar h / 2) = w h / 2.
+                let closed = match beta {
+                    0.25 => Some(PI * h / (0.5 * w * h).atan()),
+                    0.0 => Some(PI * h / (0.5 * w * h).asin()),
+                    _ => None,
+                };
+                if let Some(closed) = closed {
                     assert!(
                         (period / closed - 1.0).abs() < tol,
                         "{method:?}: {period} vs {closed}"
@@ -523,6 +562,136 @@ fn generalized_alpha_spectral_radius_at_infinity() {
             );
         }
     }
+}
+
+/// HHT-alpha's spectral radius at `w h -> infinity` is `(1 + alpha)/(1 - alpha)` (Hilber,
+/// Hughes and Taylor 1977): from the hand-derived matrix at `w h = 1e4` to 3e-3 (the limit is
+/// approached as for generalized-alpha, see above), and from the measured decay per step of the
+/// free vibration between steps 100 and 300 to 1%. At alpha = -1/3 the parameters are
+/// generalized-alpha's with rho_inf = 1/2 (alpha_m = 0 there): the same method.
+#[test]
+fn hht_spectral_radius_at_infinity() {
+    for alpha in [0.0, -0.1, -0.2, -1.0 / 3.0] {
+        let p = super::hht::params(alpha);
+        let (w, h) = (1e4, 1.0);
+        let a = amplification(0.5 - alpha, 0.25 * (1.0 - alpha).powi(2), 0.0, -alpha, w, h);
+        let a_code = amplification(p.gamma, p.beta, p.alpha_m, p.alpha_f, w, h);
+        assert!(
+            (a - a_code).norm() < 1e-12,
+            "alpha {alpha}: parameters differ"
+        );
+        let want = (1.0 + alpha) / (1.0 - alpha);
+        let radius = a
+            .complex_eigenvalues()
+            .iter()
+            .map(|l| l.norm())
+            .fold(0.0, f64::max);
+        let (q, v) = free_vibration(&Method::Hht { alpha }, w, h, 300);
+        let amp = |n: usize| (q[n] * q[n] + (v[n] / w).powi(2)).sqrt();
+        let decay = (amp(300) / amp(100)).powf(1.0 / 200.0);
+        eprintln!(
+            "hht alpha {alpha}: radius {radius:.6} (want {want:.6}), measured decay {decay:.6}"
+        );
+        assert!(
+            (radius - want).abs() < 3e-3,
+            "alpha {alpha}: spectral radius {radius}"
+        );
+        assert!(
+            (decay / want - 1.0).abs() < 0.01,
+            "alpha {alpha}: decay {decay}"
+        );
+    }
+    let (hht, ga) = (
+        super::hht::params(-1.0 / 3.0),
+        super::generalized_alpha::params(0.5),
+    );
+    for (x, y) in [
+        (hht.gamma, ga.gamma),
+        (hht.beta, ga.beta),
+        (hht.alpha_m, ga.alpha_m),
+        (hht.alpha_f, ga.alpha_f),
+    ] {
+        assert!((x - y).abs() < 1e-15, "{hht:?} vs {ga:?}");
+    }
+}
+
+/// Amplification matrix of the explicit central difference for `q'' + 2 zeta w q' + w^2 q = 0`
+/// on `[q, v, a]`, from its defining equations (module `central_difference`):
+/// `q1 = q0 + h v0 + h^2/2 a0`, `v1 - h/2 a1 = v0 + h/2 a0`,
+/// `w^2 q1 + a1 = -2 zeta w (v0 + h a0)`.
+fn central_difference_amplification(zeta: f64, w: f64, h: f64) -> Matrix3<f64> {
+    let c = 2.0 * zeta * w;
+    let l = Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, -0.5 * h, w * w, 0.0, 1.0);
+    let r = Matrix3::new(1.0, h, 0.5 * h * h, 0.0, 1.0, 0.5 * h, 0.0, -c, -c * h);
+    l.try_inverse().unwrap() * r
+}
+
+/// The explicit central difference with damping (5%, the predicted velocity in the forces):
+/// the trajectory follows `A^n x0` of the hand-derived matrix to 1e-12 (no iteration: only
+/// rounding), and the measured period and per-step decay over about 100 periods agree with the
+/// principal eigenvalue to the interpolation tolerance of
+/// `period_error_and_damping_match_amplification_matrix`. The decay is also near the physical
+/// `exp(-zeta w h)` (the method's own damping error is O((w h)^2) relative: within 2 (w h)^2 of
+/// `zeta w h`), and at `w h` 3% beyond the undamped limit 2 the matrix has a root outside the
+/// unit circle.
+#[test]
+fn central_difference_with_damping_matches_its_amplification_matrix() {
+    let (zeta, w) = (0.05, 2.0 * PI);
+    for wh in [0.1, 0.5] {
+        let h = wh / w;
+        let a = central_difference_amplification(zeta, w, h);
+        let (rho, phase) = principal(&a);
+        let steps = (100.0 * 2.0 * PI / phase) as usize;
+        let mut sys = Linear::sdof(zeta, w, |_| 0.0);
+        let mut integ = Method::CentralDifference.build();
+        let mut st = start(&[1.0], &[0.0]);
+        let mut stats = Stats::default();
+        let mut x = nalgebra::Vector3::new(1.0, 0.0, -w * w);
+        let (mut q, mut v) = (vec![1.0], vec![0.0]);
+        for n in 1..=steps {
+            integ.step(&mut sys, &mut st, h, &mut stats).unwrap();
+            x = a * x;
+            assert!(
+                (st.q[0] - x[0]).abs() < 1e-12 && (st.v[0] - x[1]).abs() < 1e-12 * w,
+                "wh={wh}: step {n}: {:?} vs {x:?}",
+                st
+            );
+            q.push(st.q[0]);
+            v.push(st.v[0]);
+        }
+        assert_eq!(
+            stats.evaluations,
+            steps as u64 + 1,
+            "one evaluation per step"
+        );
+        assert_eq!(stats.jacobians, 0);
+        // Scale out the physical decay before measuring (the measure expects slow decay).
+        let (period, decay) = measure(&q, &v, h, 3 * (2.0 * PI / phase) as usize);
+        let predicted = 2.0 * PI * h / phase;
+        let tol = (wh.powi(4) / (12.0 * steps as f64)).max(1e-9);
+        eprintln!(
+            "central difference zeta={zeta} wh={wh}: period {period} (predicted {predicted}), decay {decay} (predicted {rho}, physical {})",
+            (-zeta * wh).exp()
+        );
+        assert!(
+            (period / predicted - 1.0).abs() < tol,
+            "wh={wh}: period {period} vs {predicted}"
+        );
+        assert!((decay - rho).abs() < tol, "wh={wh}: decay {decay} vs {rho}");
+        assert!(
+            (rho.ln() + zeta * wh).abs() < 2.0 * wh * wh * zeta * wh,
+            "wh={wh}: damping {} vs {}",
+            -rho.ln(),
+            zeta * wh
+        );
+    }
+    let beyond = central_difference_amplification(0.0, 1.0, 2.06);
+    let radius = beyond
+        .complex_eigenvalues()
+        .iter()
+        .map(|l| l.norm())
+        .fold(0.0, f64::max);
+    assert!(radius > 1.0, "beyond the limit: radius {radius}");
 }
 
 /// Newton on a nonlinear problem: a hardening Duffing oscillator
@@ -685,6 +854,12 @@ fn all_methods() -> Vec<Method> {
             h_init: None,
             h_min: None,
         },
+        Method::CentralDifference,
+        Method::Newmark {
+            gamma: 0.5,
+            beta: 0.0,
+        },
+        Method::Hht { alpha: -0.1 },
     ];
     for order in 1..=5 {
         m.push(Method::Abm { order });
@@ -810,6 +985,11 @@ fn stability_limits_hold_in_simulation() {
         Method::Nordsieck { order: 1 },
         Method::Nordsieck { order: 2 },
         Method::Nordsieck { order: 5 },
+        Method::CentralDifference,
+        Method::Newmark {
+            gamma: 0.5,
+            beta: 0.0,
+        },
     ];
     let w = 1.0;
     for method in cases {
@@ -890,6 +1070,25 @@ fn method_parses_with_defaults_and_checks() {
             h_min: None
         }
     );
+    let m: Method = serde_json::from_str(r#"{"method": "hht"}"#).unwrap();
+    assert_eq!(m, Method::Hht { alpha: -0.05 });
+    let m: Method = serde_json::from_str(r#"{"method": "central_difference"}"#).unwrap();
+    assert_eq!(m, Method::CentralDifference);
+    // Newmark's beta = 0 is the central difference method: accepted; below 0 refused.
+    let m: Method = serde_json::from_str(r#"{"method": "newmark", "beta": 0}"#).unwrap();
+    assert_eq!(m.check(), Ok(()));
+    assert_eq!(m.build().stability_limit(), Some(2.0));
+    let e = Method::Newmark {
+        gamma: 0.5,
+        beta: -0.1,
+    }
+    .check()
+    .unwrap_err();
+    assert!(e.contains("beta") && e.contains("-0.1"), "{e}");
+    for alpha in [0.1, -0.34, f64::NAN] {
+        let e = Method::Hht { alpha }.check().unwrap_err();
+        assert!(e.contains("alpha") && e.contains(&alpha.to_string()), "{e}");
+    }
     assert!(serde_json::from_str::<Method>(r#"{"method": "abm", "oder": 3}"#).is_err());
     let e = Method::Nordsieck { order: 7 }.check().unwrap_err();
     assert!(e.contains("order") && e.contains('7'), "{e}");
