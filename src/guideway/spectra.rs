@@ -41,8 +41,16 @@
 //!   (wavenumbers are incommensurate), but the short-wave end is sparse: spacing Ω·(r−1) with
 //!   r = (λ_max/λ_min)^(1/N), so a fine PSD sees separate lines there.
 //!
-//! In both, amplitudes are deterministic (only phases are random): every sample has exactly the
-//! target variance, and its periodogram is less scattered than that of a Gaussian process.
+//! Amplitudes (`synthesis`, see [`Synthesis`]):
+//! - `random_phase` (default): deterministic, only phases are random. Every sample has exactly
+//!   the target variance over a whole period (the spread across seeds is rounding), and its
+//!   periodogram is less scattered than that of a Gaussian process: a Monte Carlo over seeds of
+//!   anything driven by the rms underestimates the scatter a real road would give.
+//! - `gaussian`: `a_k = sqrt(2 ∫_{band k} S) R_k` with R_k Rayleigh, `E[R_k²] = 1`, drawn from a
+//!   second stream derived from the seed (the phases stay `random_phase`'s): the coefficients
+//!   are complex Gaussian, the profile is a Gaussian process, and the mean square over a period
+//!   is `Σ var_k E_k` with E_k exponential of mean 1: mean `∫ S`, variance `Σ var_k²`. The amplitudes use `ln` from the platform's libm
+//!   (same determinism as the evaluation below).
 //!
 //! # Determinism
 //!
@@ -131,6 +139,25 @@ pub enum Spacing {
     Log,
 }
 
+/// What is random in the harmonics (see the module notes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Synthesis {
+    /// Random phases, fixed amplitudes: every seed has exactly the target mean square over a
+    /// whole period; not a Gaussian process across seeds.
+    #[default]
+    RandomPhase,
+    /// Random phases and Rayleigh amplitudes (complex Gaussian coefficients): a Gaussian process,
+    /// whose mean square over a period scatters across seeds as a real road's would.
+    Gaussian,
+}
+
+impl Synthesis {
+    fn is_default(&self) -> bool {
+        *self == Synthesis::default()
+    }
+}
+
 /// A class as written in the file: `"A"`..`"H"`, `1`..`6` (or `"1"`), `"low"`/`"high"`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(untagged)]
@@ -178,11 +205,15 @@ pub struct RandomSpec {
     /// Wavenumber spacing (default linear).
     #[serde(default)]
     pub spacing: Spacing,
-    /// Seed of the random phases.
+    /// Seed of the random phases (and amplitudes).
     pub seed: u64,
     /// Twin construction: `"left"`/`"right"` give `v ± c/2` (default `"none"`).
     #[serde(default)]
     pub side: Side,
+    /// `"random_phase"` (default: fixed amplitudes) or `"gaussian"` (Rayleigh amplitudes too).
+    /// Left out of the serialized form when default, so existing models hash as before.
+    #[serde(default, skip_serializing_if = "Synthesis::is_default")]
+    pub synthesis: Synthesis,
 }
 
 /// ISO 8608 class A..H, FRA class 1..6, or German disturbance level.
@@ -321,6 +352,11 @@ fn cross_level_seed(seed: u64) -> u64 {
     SplitMix64::new(seed ^ 0x5851_F42D_4C95_7F2D).next_u64()
 }
 
+/// Seed of the `gaussian` amplitudes, derived from the phase seed.
+fn amplitude_seed(seed: u64) -> u64 {
+    SplitMix64::new(seed ^ 0x2545_F491_4F6C_DD1D).next_u64()
+}
+
 /// The parameters a [`RandomProfile`] is rebuilt from (its serialized form).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -365,10 +401,13 @@ pub fn harmonics(
     n: usize,
     spacing: Spacing,
     seed: u64,
+    synthesis: Synthesis,
 ) -> Vec<(f64, f64, f64)> {
     let w_lo = 2.0 * PI / band[1];
     let w_hi = 2.0 * PI / band[0];
     let mut rng = SplitMix64::new(seed);
+    // Amplitudes from their own stream: the phases stay those of `random_phase`.
+    let mut rng_amp = SplitMix64::new(amplitude_seed(seed));
     let ratio = (w_hi / w_lo).powf(1.0 / n as f64);
     (0..n)
         .map(|k| {
@@ -389,7 +428,16 @@ pub fn harmonics(
             let var = (b - a) / 6.0
                 * (spectrum.density(a) + 4.0 * spectrum.density(m) + spectrum.density(b));
             let phase = 2.0 * PI * rng.next_f64();
-            (mid, (2.0 * var).sqrt(), phase)
+            let amp = (2.0 * var).sqrt();
+            match synthesis {
+                Synthesis::RandomPhase => (mid, amp, phase),
+                // Rayleigh with E[R²] = 1: R² = −ln U is exponential with mean 1, so the
+                // harmonic's power a²/2 is var·χ²₂/2 (U in (0, 1]: never ln 0).
+                Synthesis::Gaussian => {
+                    let u = 1.0 - rng_amp.next_f64();
+                    (mid, amp * (-u.ln()).sqrt(), phase)
+                }
+            }
         })
         .collect()
 }
@@ -416,7 +464,14 @@ impl RandomProfile {
             family,
             component: spec.component,
         };
-        let mut h = harmonics(&main, band, spec.harmonics, spec.spacing, spec.seed);
+        let mut h = harmonics(
+            &main,
+            band,
+            spec.harmonics,
+            spec.spacing,
+            spec.seed,
+            spec.synthesis,
+        );
         let sign = match spec.side {
             Side::None => 0.0,
             Side::Left => 0.5,
@@ -433,6 +488,7 @@ impl RandomProfile {
                 spec.harmonics,
                 spec.spacing,
                 cross_level_seed(spec.seed),
+                spec.synthesis,
             );
             h.extend(hc.into_iter().map(|(w, a, p)| (w, sign * a, p)));
         }
@@ -477,6 +533,7 @@ impl RandomProfile {
             spacing: Spacing::Linear,
             seed,
             side: Side::None,
+            synthesis: Synthesis::RandomPhase,
         };
         Self::from_spec(&spec, length_scale_to_model, "<synthesize>", "$")
     }
@@ -496,7 +553,8 @@ impl RandomProfile {
         self.omega.is_empty()
     }
 
-    /// Variance of the profile in m² (Σ a_k²/2), the integral of S over the band.
+    /// Variance of the profile in m² (Σ a_k²/2): the integral of S over the band for
+    /// `random_phase`; for `gaussian`, this sample's (its expectation is that integral).
     pub fn variance_m2(&self) -> f64 {
         self.amp.iter().map(|a| 0.5 * a * a).sum()
     }
@@ -626,6 +684,7 @@ mod tests {
             spacing: Spacing::Linear,
             seed: 42,
             side: Side::None,
+            synthesis: Synthesis::RandomPhase,
         }
     }
 
@@ -702,7 +761,14 @@ mod tests {
             chi2_quantile(32.0, -2.5758) / 32.0,
             chi2_quantile(32.0, 2.5758) / 32.0,
         );
-        for s in &cases {
+        let gaussian: Vec<RandomSpec> = cases
+            .iter()
+            .map(|s| RandomSpec {
+                synthesis: Synthesis::Gaussian,
+                ..s.clone()
+            })
+            .collect();
+        for s in cases.iter().chain(&gaussian) {
             let p = RandomProfile::from_spec(s, 1.0, "t", "$").unwrap();
             let z = sample(&p, dx, m * k);
             let est = welch(&z, dx, m);
@@ -730,16 +796,120 @@ mod tests {
             let expect = integral(&target, 2.0 * PI / s.lambda_max, 2.0 * PI / s.lambda_min).sqrt();
             let rms = (z.iter().map(|v| v * v).sum::<f64>() / z.len() as f64).sqrt();
             eprintln!(
-                "{}: {outside}/{n} bins outside, rms/target {:.4}",
+                "{} {:?}: {outside}/{n} bins outside, rms/target {:.4}",
                 target.label(),
+                s.synthesis,
                 rms / expect
             );
+            // A Gaussian sample's rms is itself random (see the seed test below).
             assert!(
-                (rms / expect - 1.0).abs() < 0.02,
+                s.synthesis == Synthesis::Gaussian || (rms / expect - 1.0).abs() < 0.02,
                 "{}: rms {rms} vs {expect}",
                 target.label()
             );
         }
+    }
+
+    /// The mean square over one whole period across 400 seeds, sampled on a grid (512 points
+    /// over the period 2π/ΔΩ of 100 harmonics, 1 to 1 + 100/10.5 m, chosen so that every
+    /// wavenumber is a whole number of cycles of that period: the grid mean of each cos² and of
+    /// each cross term is then exact). Prediction for `gaussian`: mean `V = Σ var_k`, standard
+    /// deviation `σ = sqrt(Σ var_k²)` (each harmonic's power is var_k times an exponential of
+    /// mean 1), var_k from the target spectrum by an independent fine quadrature of each band.
+    /// The sample mean is within 4 σ/√400 of V; the sample standard deviation within 15 % of σ
+    /// (its own relative scatter is about 1/√800 = 3.5 %, a little more for the skewed sum).
+    /// `random_phase`: every seed has V to 1e-9 relative (rounding), the scatter this fixes.
+    #[test]
+    fn gaussian_mean_square_scatters_as_chi_square_across_seeds() {
+        let n = 100;
+        let mut s = spec(
+            SpectrumName::Iso8608,
+            ClassValue::Text("C".into()),
+            Component::Vertical,
+        );
+        s.harmonics = n;
+        s.lambda_min = 1.0;
+        s.lambda_max = 1.0 + 100.0 / 10.5;
+        let target = TrackSpectrum {
+            family: validate(&s, "t", "$").unwrap(),
+            component: s.component,
+        };
+        let (w_lo, w_hi) = (2.0 * PI / s.lambda_max, 2.0 * PI / s.lambda_min);
+        let d = (w_hi - w_lo) / n as f64;
+        let band_var: Vec<f64> = (0..n)
+            .map(|k| {
+                let a = w_lo + d * k as f64;
+                integral(&target, a, a + d)
+            })
+            .collect();
+        let v: f64 = band_var.iter().sum();
+        let sigma = band_var.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let period = 2.0 * PI / d;
+        let m = 512;
+        let whole_period_ms = |p: &RandomProfile| {
+            (0..m)
+                .map(|i| p.eval(i as f64 * period / m as f64)[0].powi(2))
+                .sum::<f64>()
+                / m as f64
+        };
+        let seeds = 400;
+        for synthesis in [Synthesis::Gaussian, Synthesis::RandomPhase] {
+            let ms: Vec<f64> = (0..seeds)
+                .map(|seed| {
+                    let sp = RandomSpec {
+                        seed,
+                        synthesis,
+                        ..s.clone()
+                    };
+                    whole_period_ms(&RandomProfile::from_spec(&sp, 1.0, "t", "$").unwrap())
+                })
+                .collect();
+            let mean = ms.iter().sum::<f64>() / seeds as f64;
+            let sd =
+                (ms.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (seeds - 1) as f64).sqrt();
+            eprintln!(
+                "{synthesis:?}: mean/V {:.4}, sd {sd:e} (chi-square sigma {sigma:e}, ratio {:.3})",
+                mean / v,
+                sd / sigma
+            );
+            match synthesis {
+                Synthesis::Gaussian => {
+                    assert!(
+                        (mean - v).abs() < 4.0 * sigma / (seeds as f64).sqrt(),
+                        "mean {mean:e} vs {v:e}"
+                    );
+                    assert!((sd / sigma - 1.0).abs() < 0.15, "sd {sd:e} vs {sigma:e}");
+                }
+                Synthesis::RandomPhase => {
+                    assert!(sd < 1e-9 * v, "random_phase spread {sd:e}");
+                    assert!((mean / v - 1.0).abs() < 1e-5, "mean {mean:e} vs {v:e}");
+                }
+            }
+        }
+    }
+
+    /// Default synthesis: bit-identical harmonics to an explicit `"random_phase"`, and the
+    /// serialized spec leaves it out (models and their FMU GUIDs unchanged); `"gaussian"`
+    /// parses and changes the amplitudes but not the phases; an unknown value is refused.
+    #[test]
+    fn synthesis_defaults_to_random_phase() {
+        let json = r#"{"name":"r","spectrum":"german","class":"low","lambda_min":1,"lambda_max":80,"seed":7}"#;
+        let d: RandomSpec = serde_json::from_str(json).unwrap();
+        assert_eq!(d.synthesis, Synthesis::RandomPhase);
+        assert!(!serde_json::to_string(&d).unwrap().contains("synthesis"));
+        let g: RandomSpec =
+            serde_json::from_str(&json.replace("}", r#","synthesis":"gaussian"}"#)).unwrap();
+        assert_eq!(g.synthesis, Synthesis::Gaussian);
+        let (pd, pg) = (
+            RandomProfile::from_spec(&d, 1.0, "t", "$").unwrap(),
+            RandomProfile::from_spec(&g, 1.0, "t", "$").unwrap(),
+        );
+        assert_eq!(pd.phase, pg.phase);
+        assert_ne!(pd.amp, pg.amp);
+        assert!(serde_json::from_str::<RandomSpec>(
+            &json.replace("}", r#","synthesis":"normal"}"#)
+        )
+        .is_err());
     }
 
     /// Simpson quadrature with many points: an independent value of ∫ S over the band.
