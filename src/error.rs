@@ -3,8 +3,21 @@
 //! Model errors carry the file, the JSON path and the offending value so that a user can find the
 //! mistake without reading source code: `model.json: $.elements[3].k: must be > 0, got -1200`.
 
+use crate::limits::fmt_num;
 use std::path::PathBuf;
 use thiserror::Error;
+
+/// The stability hint of a non-finite state; a step of 0 is the static solve, which has none.
+fn step_note(step: f64) -> String {
+    if step > 0.0 {
+        format!(
+            " (the step {} s may be beyond the method's stability limit)",
+            fmt_num(step)
+        )
+    } else {
+        " (in the static equilibrium solve)".into()
+    }
+}
 
 /// A problem with a model file: where it is and what is wrong.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -35,33 +48,36 @@ impl ModelError {
 /// Failures while integrating.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum IntegratorError {
-    #[error("state became non-finite at t = {t}: DOF {dof} = {value} (the step {step} may be beyond the method's stability limit)")]
+    #[error("state became non-finite at t = {}: DOF {dof} = {value}{}", fmt_num(*.t), step_note(*.step))]
     NonFinite {
         t: f64,
         dof: String,
         value: f64,
         step: f64,
     },
-    #[error("DOF {dof} grew to {value} at t = {t}: the integration diverged (step {step})")]
+    #[error("DOF {dof} grew to {} at t = {}: the integration diverged (step {} s)", fmt_num(*.value), fmt_num(*.t), fmt_num(*.step))]
     Diverged {
         t: f64,
         dof: String,
         value: f64,
         step: f64,
     },
-    #[error("Newton iterations did not converge at t = {t} after {iterations} iterations (residual {residual:e})")]
+    #[error("Newton iterations did not converge at t = {} after {iterations} iterations (residual {residual:e})", fmt_num(*.t))]
     NewtonFailed {
         t: f64,
         iterations: usize,
         residual: f64,
     },
-    #[error("adaptive step fell below {h_min:e} at t = {t}")]
+    #[error("adaptive step fell below {h_min:e} at t = {}", fmt_num(*.t))]
     StepTooSmall { t: f64, h_min: f64 },
     #[error("the reduced mass matrix C^T M C is singular in the block of {dofs}: give these DOFs mass or constrain them")]
     SingularMass { dofs: String },
-    #[error("singular matrix in {what} at t = {t}")]
+    #[error("singular matrix in {what} at t = {}", fmt_num(*.t))]
     Singular { what: String, t: f64 },
-    #[error("cannot go back in time: at t = {t}, asked for {target}")]
+    /// A matrix or a run past a limit of [`crate::limits`]; the message has the figures.
+    #[error("{0}")]
+    TooLarge(String),
+    #[error("cannot go back in time: at t = {}, asked for {}", fmt_num(*.t), fmt_num(*.target))]
     Backwards { t: f64, target: f64 },
 }
 

@@ -193,7 +193,7 @@ impl Simulation {
     }
 
     fn from_value(source: Value, model: Model, base_dir: &Path, file: &str) -> Result<Simulation> {
-        let sys = System::build(&model, base_dir, file)?;
+        let mut sys = System::build(&model, base_dir, file)?;
         let Meters {
             meters,
             inputs: meter_inputs,
@@ -206,6 +206,7 @@ impl Simulation {
             file,
             "$.outputs.channels",
         )?;
+        check_sizes(&mut sys, &model, &source, file, channels.len())?;
         let fmi = model.fmi.clone().unwrap_or_default();
         let fmi_outputs = match &fmi.outputs {
             Some(names) => {
@@ -450,7 +451,8 @@ impl Simulation {
         let h = self.model.options.step;
         if w * h > limit {
             self.sys.warnings.push(format!(
-                "$.options.step = {h}: beyond the stability limit of {} for the highest mode ({:.1} Hz): omega h = {:.2} > {:.3}; use a step below {:.3e} s or an implicit method (newmark, generalized_alpha, trapezoid)",
+                "$.options.step = {}: beyond the stability limit of {} for the highest mode ({:.1} Hz): omega h = {:.2} > {:.3}; use a step below {:.3e} s or an implicit method (newmark, generalized_alpha, trapezoid)",
+                crate::limits::fmt_num(h),
                 self.integ.name(),
                 w / (2.0 * std::f64::consts::PI),
                 w * h,
@@ -655,6 +657,9 @@ impl Simulation {
         }
         let model = model_from_value(&src, &self.file)?;
         let mut sys = System::build(&model, &self.base_dir, &self.file)?;
+        // A tunable options.step or end time set through fmi2SetReal meets the same bounds as
+        // the model file (else a step of 1e-300 makes the next fmi2DoStep never return).
+        check_sizes(&mut sys, &model, &src, &self.file, self.channels.len())?;
         if sys.nfree() != self.sys.nfree() {
             return Err(Error::Usage(
                 "a parameter changed the number of DOFs: only values may change, not the structure"
@@ -874,6 +879,9 @@ impl Simulation {
         let mut a = vec![0.0; n];
         let mut ap = vec![0.0; n];
         let mut am = vec![0.0; n];
+        // Checked at load too (`check_sizes`); here so that no path reaches the allocation.
+        crate::limits::check_dense(n, STATIC_JACOBIAN, STATIC_INSTEAD)
+            .map_err(IntegratorError::TooLarge)?;
         for it in 0..60 {
             self.sys.accel(t, &q, &zero, &mut a)?;
             let mut jac = nalgebra::DMatrix::<f64>::zeros(n, n);
@@ -948,6 +956,8 @@ impl Simulation {
         if !t.is_finite() {
             return Err(Error::Usage(format!("target time {t} is not finite")));
         }
+        crate::limits::check_advance(self.state.t, t, self.model.options.step)
+            .map_err(IntegratorError::TooLarge)?;
         self.cache = None;
         let ctl = StepControl {
             h: self.model.options.step,
@@ -1130,6 +1140,75 @@ impl Simulation {
         }
         Ok(rec)
     }
+}
+
+const STATIC_JACOBIAN: &str = "the Jacobian of the static equilibrium solve";
+const STATIC_INSTEAD: &str = "use \"initial\": \"zero\" (or \"values\", or a state file from a settling run written by simulate --save-state)";
+
+/// Refuse at load what the run could not hold or finish (see [`crate::limits`]): dense matrices
+/// past the limit, and more steps, samples or output bytes than the limits allow. `source` is
+/// the model's JSON before the trains are expanded (to tell where the end time came from).
+fn check_sizes(
+    sys: &mut System,
+    model: &Model,
+    source: &Value,
+    file: &str,
+    channels: usize,
+) -> std::result::Result<(), ModelError> {
+    use crate::limits::{check_dense, check_run, fmt_num, SpanSource};
+    let n = sys.nfree();
+    if matches!(model.initial, Initial::Static) {
+        check_dense(n, STATIC_JACOBIAN, STATIC_INSTEAD)
+            .map_err(|e| ModelError::new(file, "$.initial", e))?;
+    }
+    let integ = model.options.integrator.build();
+    if !integ.is_explicit() {
+        check_dense(
+            n,
+            &format!("the {} iteration matrix", integ.name()),
+            "use an explicit method (rk4, or dormand_prince for an adaptive step)",
+        )
+        .map_err(|e| ModelError::new(file, "$.options.integrator", e))?;
+    }
+    sys.check_mass_size(model.options.start_time)
+        .map_err(|e| ModelError::new(file, "$.elements", e.to_string()))?;
+    let o = &model.options;
+    let mut span_src = SpanSource::default();
+    let own_end = source.pointer("/options/end_time").and_then(Value::as_f64);
+    if own_end != Some(o.end_time) {
+        let clearing: Vec<usize> = source
+            .get("trains")
+            .and_then(Value::as_array)
+            .map(|ts| {
+                (0..ts.len())
+                    .filter(|&k| ts[k].get("until_clear").is_some())
+                    .collect()
+            })
+            .unwrap_or_default();
+        if let [k, ..] = clearing[..] {
+            span_src = SpanSource {
+                path: if clearing.len() == 1 {
+                    format!("$.trains[{k}].until_clear")
+                } else {
+                    "$.trains".into()
+                },
+                note: format!(
+                    " (the end time until the train clears the guideway at options.speed = {})",
+                    fmt_num(o.speed)
+                ),
+            };
+        }
+    }
+    check_run(
+        file,
+        o.start_time,
+        o.end_time,
+        o.step,
+        model.outputs.interval,
+        channels,
+        &span_src,
+    )?;
+    Ok(())
 }
 
 /// A state file: the independent DOFs by name, (displacement, velocity).

@@ -170,6 +170,14 @@ impl Structural {
         stats: &mut Stats,
     ) -> Result<IterationMatrix, IntegratorError> {
         let n = q.len();
+        // Refused at load for a model this large; checked here too so that no path reaches the
+        // n x n allocation.
+        crate::limits::check_dense(
+            n,
+            &format!("the {} iteration matrix", self.name),
+            "use an explicit method (rk4, or dormand_prince for an adaptive step)",
+        )
+        .map_err(IntegratorError::TooLarge)?;
         let scale = self.a1.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1.0);
         let mut data = vec![0.0; n * n];
         for j in 0..n {

@@ -97,6 +97,19 @@ impl MassSolver {
             blocks[b].terms.push(k);
             blocks[b].varying |= *varying;
         }
+        // A coupled block is factored dense: refuse one past the limit before allocating it.
+        if let Some(big) = blocks.iter().max_by_key(|b| b.dofs.len()) {
+            crate::limits::check_dense(
+                big.dofs.len(),
+                &format!(
+                    "the block of the reduced mass matrix coupling {} and {} other DOFs",
+                    name(big.dofs[0]),
+                    big.dofs.len() - 1
+                ),
+                "lump the masses (a beam's mass_per_length couples its nodes) or split the structure",
+            )
+            .map_err(IntegratorError::TooLarge)?;
+        }
         let mut solver = MassSolver { blocks, place };
         for b in 0..solver.blocks.len() {
             if !solver.blocks[b].varying {

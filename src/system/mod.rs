@@ -393,6 +393,18 @@ impl System {
         Ok(())
     }
 
+    /// Form the per-time values and the mass factorization at `t`, to refuse at load a mass
+    /// block past [`crate::limits::MAX_DENSE_DOFS`]. Only that error is returned: a singular
+    /// mass is reported where it always was, when the run starts.
+    pub fn check_mass_size(&mut self, t: f64) -> Result<(), IntegratorError> {
+        let r = self.frame(t);
+        self.invalidate_all();
+        match r {
+            Err(e @ IntegratorError::TooLarge(_)) => Err(e),
+            _ => Ok(()),
+        }
+    }
+
     /// Keep the last acceleration evaluation for an observer that evaluates at the states the
     /// integrator steps from (see `Scratch::memo`).
     pub fn keep_last_accel(&mut self, on: bool) {
