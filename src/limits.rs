@@ -64,6 +64,34 @@ pub fn check_dense(n: usize, what: &str, instead: &str) -> Result<(), String> {
     ))
 }
 
+/// Most work of one banded LU, `n b^2` multiply-adds (about a minute).
+pub const MAX_BAND_WORK: f64 = 1e11;
+
+/// Most entries of a structural Jacobian pattern worth ordering into a band: a band the
+/// limits accept has at most `n (2b + 1)` of them.
+pub fn max_pattern_entries(n: usize) -> usize {
+    let most_b = (MAX_BAND_WORK / (n.max(1) as f64)).sqrt();
+    ((n as f64) * (2.0 * most_b + 1.0)).min(1e9) as usize
+}
+
+/// Refuse a band matrix of `n` rows and half bandwidth `b` whose storage (`n (3b + 1)`
+/// numbers) passes the dense budget or whose LU passes [`MAX_BAND_WORK`].
+pub fn check_band(n: usize, b: usize, what: &str, instead: &str) -> Result<(), String> {
+    let budget = dense_bytes(MAX_DENSE_DOFS).unwrap_or(0) as f64;
+    let bytes = n as f64 * (3.0 * b as f64 + 1.0) * 8.0;
+    let work = n as f64 * (b as f64) * (b as f64);
+    if bytes <= budget && work <= MAX_BAND_WORK {
+        return Ok(());
+    }
+    Err(format!(
+        "{what} of {n} DOFs has a half bandwidth of {b} in its reverse Cuthill-McKee ordering: {} bytes and {} operations to factor; the limits are {} bytes and {} operations: {instead}",
+        fmt_num(bytes),
+        fmt_num(work),
+        fmt_num(budget),
+        fmt_num(MAX_BAND_WORK)
+    ))
+}
+
 /// What a run of `simulate` will take.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunSize {
@@ -210,6 +238,34 @@ mod tests {
         assert_eq!(fmt_num(0.001), "0.001");
         assert_eq!(fmt_num(123456.5), "123456.5");
         assert_eq!(fmt_num(1e6), "1e6");
+    }
+
+    #[test]
+    fn integrator_errors_print_numbers_in_e_form() {
+        use crate::error::IntegratorError;
+        let e = IntegratorError::NonFinite {
+            t: 1e300,
+            dof: "x".into(),
+            value: f64::NAN,
+            step: 0.0,
+        }
+        .to_string();
+        assert!(e.contains("t = 1e300:"), "{e}");
+        assert!(
+            !e.contains("the step 0") && e.contains("static equilibrium"),
+            "{e}"
+        );
+        let e = IntegratorError::Diverged {
+            t: 2.5,
+            dof: "x".into(),
+            value: 1e300,
+            step: 1e-7,
+        }
+        .to_string();
+        assert!(
+            e.contains("grew to 1e300 at t = 2.5") && e.contains("step 1e-7 s"),
+            "{e}"
+        );
     }
 
     #[test]

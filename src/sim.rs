@@ -868,9 +868,29 @@ impl Simulation {
         Ok(())
     }
 
+    /// The static equilibrium at the start: dense Newton up to
+    /// [`crate::limits::MAX_DENSE_DOFS`] independent DOFs, banded above.
+    fn static_equilibrium(&mut self) -> Result<()> {
+        let banded = self.sys.nfree() > crate::limits::MAX_DENSE_DOFS;
+        self.state.q = self.static_solution(banded)?;
+        Ok(())
+    }
+
+    /// The static displacements by the dense or the banded Newton iteration (both are public
+    /// so that tests can hold the banded path against the dense one on a small model).
+    pub fn static_solution(&mut self, banded: bool) -> Result<Vec<f64>> {
+        let r = if banded {
+            self.static_banded()
+        } else {
+            self.static_dense()
+        };
+        self.sys.invalidate();
+        r
+    }
+
     /// Newton on the reduced accelerations at rest: a(q, 0) = 0, central-difference Jacobian
     /// (central, so that a one-sided contact exactly at touch still shows half its stiffness).
-    fn static_equilibrium(&mut self) -> Result<()> {
+    fn static_dense(&mut self) -> Result<Vec<f64>> {
         use crate::integrators::Dynamics;
         let n = self.sys.nfree();
         let t = self.state.t;
@@ -923,8 +943,89 @@ impl Simulation {
                 .into());
             }
             if big < 1e-10 && it > 0 {
-                self.state.q = q;
-                return Ok(());
+                return Ok(q);
+            }
+        }
+        Err(IntegratorError::NewtonFailed {
+            t,
+            iterations: 60,
+            residual: a.iter().fold(0.0, |m: f64, x| m.max(x.abs())),
+        }
+        .into())
+    }
+
+    /// The Newton iteration of [`Simulation::static_dense`] with a banded Jacobian in the
+    /// reverse Cuthill-McKee order of the structural pattern ([`crate::system::banded`]):
+    /// `2 (2b + 1)` evaluations and `n (3b + 1)` numbers per Jacobian instead of `2n` and `n^2`.
+    fn static_banded(&mut self) -> Result<Vec<f64>> {
+        use crate::integrators::Dynamics;
+        use crate::system::banded::BandLu;
+        let n = self.sys.nfree();
+        let t = self.state.t;
+        let (perm, b) = static_band(&mut self.sys, t)?;
+        let zero = vec![0.0; n];
+        let mut q = vec![0.0; n];
+        let mut a = vec![0.0; n];
+        let mut ap = vec![0.0; n];
+        let mut am = vec![0.0; n];
+        let mut x = vec![0.0; n];
+        let mut group: Vec<(usize, f64, f64)> = Vec::new();
+        let stride = 2 * b + 1;
+        for it in 0..60 {
+            self.sys.accel(t, &q, &zero, &mut a)?;
+            let mut jac = BandLu::zeros(n, b);
+            // Columns `stride` apart touch disjoint rows: perturb them together.
+            for c in 0..stride.min(n) {
+                group.clear();
+                for p in (c..n).step_by(stride) {
+                    let j = perm[p];
+                    group.push((p, q[j], 1e-7 * q[j].abs().max(1e-3)));
+                }
+                for &(p, keep, h) in &group {
+                    q[perm[p]] = keep + h;
+                }
+                self.sys.accel(t, &q, &zero, &mut ap)?;
+                for &(p, keep, h) in &group {
+                    q[perm[p]] = keep - h;
+                }
+                self.sys.accel(t, &q, &zero, &mut am)?;
+                for &(p, keep, h) in &group {
+                    q[perm[p]] = keep;
+                    for r in p.saturating_sub(b)..=(p + b).min(n - 1) {
+                        let i = perm[r];
+                        jac.set(r, p, (ap[i] - am[i]) / (2.0 * h));
+                    }
+                }
+            }
+            if !jac.factor() {
+                return Err(IntegratorError::Singular {
+                    what:
+                        "static equilibrium (a DOF without stiffness, e.g. a free rigid-body mode?)"
+                            .into(),
+                    t,
+                }
+                .into());
+            }
+            for (r, &i) in perm.iter().enumerate() {
+                x[r] = -a[i];
+            }
+            jac.solve(&mut x);
+            let mut big = 0.0f64;
+            for (r, &i) in perm.iter().enumerate() {
+                q[i] += x[r];
+                big = big.max(x[r].abs() / q[i].abs().max(1e-6));
+            }
+            if let Some(i) = q.iter().position(|x| !x.is_finite()) {
+                return Err(IntegratorError::NonFinite {
+                    t,
+                    dof: self.sys.dof_name(i),
+                    value: q[i],
+                    step: 0.0,
+                }
+                .into());
+            }
+            if big < 1e-10 && it > 0 {
+                return Ok(q);
             }
         }
         Err(IntegratorError::NewtonFailed {
@@ -1142,6 +1243,29 @@ impl Simulation {
     }
 }
 
+/// The band ordering of the static Jacobian (`perm[new] = old`, half bandwidth), refused past
+/// [`crate::limits::check_band`]'s limits.
+fn static_band(
+    sys: &mut System,
+    t: f64,
+) -> std::result::Result<(Vec<usize>, usize), IntegratorError> {
+    let n = sys.nfree();
+    let max_entries = crate::limits::max_pattern_entries(n);
+    let pattern = sys.jacobian_pattern(t, max_entries);
+    sys.invalidate_all();
+    let adj = pattern?.ok_or_else(|| {
+        IntegratorError::TooLarge(format!(
+            "the Jacobian of the static equilibrium solve of {n} DOFs couples more than {} pairs of DOFs, too many for a banded solve; {STATIC_INSTEAD}",
+            crate::limits::fmt_num(max_entries as f64)
+        ))
+    })?;
+    let perm = crate::system::banded::rcm(&adj);
+    let b = crate::system::banded::bandwidth(&adj, &perm);
+    crate::limits::check_band(n, b, STATIC_JACOBIAN, STATIC_INSTEAD)
+        .map_err(IntegratorError::TooLarge)?;
+    Ok((perm, b))
+}
+
 const STATIC_JACOBIAN: &str = "the Jacobian of the static equilibrium solve";
 const STATIC_INSTEAD: &str = "use \"initial\": \"zero\" (or \"values\", or a state file from a settling run written by simulate --save-state)";
 
@@ -1157,9 +1281,10 @@ fn check_sizes(
 ) -> std::result::Result<(), ModelError> {
     use crate::limits::{check_dense, check_run, fmt_num, SpanSource};
     let n = sys.nfree();
-    if matches!(model.initial, Initial::Static) {
-        check_dense(n, STATIC_JACOBIAN, STATIC_INSTEAD)
-            .map_err(|e| ModelError::new(file, "$.initial", e))?;
+    if matches!(model.initial, Initial::Static) && n > crate::limits::MAX_DENSE_DOFS {
+        // Past the dense limit the static solve is banded: refuse now if the band is too wide.
+        static_band(sys, model.options.start_time)
+            .map_err(|e| ModelError::new(file, "$.initial", e.to_string()))?;
     }
     let integ = model.options.integrator.build();
     if !integ.is_explicit() {

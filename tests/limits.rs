@@ -204,19 +204,7 @@ fn chain(n: usize, initial: &str, method: &str, end_time: f64) -> Value {
 }
 
 #[test]
-fn a_large_model_with_static_or_implicit_is_refused_at_load_with_the_limit() {
-    let err = refused(
-        "big-static",
-        &chain(20_000, "static", "rk4", 0.01),
-        &[
-            "$.initial",
-            "20000 x 20000",
-            "3.2e9 bytes",
-            "8192 DOFs",
-            "\"initial\": \"zero\"",
-        ],
-    );
-    assert!(err.contains("static equilibrium"), "{err}");
+fn a_large_model_with_an_implicit_method_is_refused_at_load_with_the_limit() {
     refused(
         "big-newmark",
         &chain(20_000, "zero", "newmark", 0.01),
@@ -224,9 +212,102 @@ fn a_large_model_with_static_or_implicit_is_refused_at_load_with_the_limit() {
             "$.options.integrator",
             "newmark iteration matrix",
             "20000 x 20000",
+            "3.2e9 bytes",
+            "8192 DOFs",
             "rk4",
         ],
     );
+}
+
+/// A star: `n` unit masses each on a spring to one hub. No ordering makes its Jacobian banded
+/// (the hub couples to every DOF), so past the dense limit the static solve is refused.
+#[test]
+fn a_large_static_model_without_a_band_is_refused_at_load_with_the_limit() {
+    let n = 9000;
+    let mut m = chain(n, "static", "rk4", 0.01);
+    let mut elements: Vec<Value> = (0..n)
+        .map(|i| json!({"type": "mass", "name": format!("m{i}"), "node": format!("n{i}"), "mass": 1.0}))
+        .collect();
+    elements.push(
+        json!({"type": "spring", "name": "s0", "b": {"node": "n0"}, "direction": "z", "k": 1e4}),
+    );
+    for i in 1..n {
+        elements.push(json!({"type": "spring", "name": format!("s{i}"), "a": {"node": "n0"}, "b": {"node": format!("n{i}")}, "direction": "z", "k": 1e4}));
+    }
+    m["elements"] = json!(elements);
+    refused(
+        "star",
+        &m,
+        &[
+            "$.initial",
+            "static equilibrium",
+            "9000 DOFs",
+            "half bandwidth",
+            "bytes",
+            "\"initial\": \"zero\"",
+        ],
+    );
+}
+
+/// The chain's static deflection in closed form: spring i carries the weight of masses
+/// i..n-1, so the last node is at `-g/k sum_(i<n) (n - i) = -g/k n (n + 1) / 2`.
+fn chain_tip(n: usize, g: f64, k: f64) -> f64 {
+    -g / k * (n * (n + 1)) as f64 / 2.0
+}
+
+#[test]
+fn a_large_model_with_static_initial_conditions_runs() {
+    // 20,000 DOFs: past the dense limit, solved banded (half bandwidth 1).
+    let n = 20_000;
+    let o = check("big-static", &chain(n, "static", "rk4", 0.01));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m = chain(n, "static", "rk4", 0.01);
+    let mut sim =
+        guideway::Simulation::from_json_str(&m.to_string(), Path::new("."), "chain.json").unwrap();
+    let t0 = std::time::Instant::now();
+    sim.initialize(0.0).unwrap();
+    eprintln!(
+        "static solve of {n} DOFs: {:.2} s",
+        t0.elapsed().as_secs_f64()
+    );
+    let g = sim.system().gravity;
+    let want = chain_tip(n, g, 1e4);
+    let got = sim.state().q[n - 1];
+    assert!((got - want).abs() <= 1e-8 * want.abs(), "{got} vs {want}");
+    // The first node: the whole weight on the grounded spring.
+    let first = -g * n as f64 / 1e4;
+    assert!((sim.state().q[0] - first).abs() <= 1e-8 * first.abs());
+}
+
+/// The banded static solve against the dense one on models small enough for both: the chain
+/// (and its closed form), and problem 2 (spans' modes, contact points, tires, mass blocks).
+#[test]
+fn banded_static_solve_matches_the_dense_one() {
+    let m = chain(300, "static", "rk4", 0.01);
+    let mut sim =
+        guideway::Simulation::from_json_str(&m.to_string(), Path::new("."), "c.json").unwrap();
+    let dense = sim.static_solution(false).unwrap();
+    let band = sim.static_solution(true).unwrap();
+    let want = chain_tip(300, sim.system().gravity, 1e4);
+    assert!((dense[299] - want).abs() <= 1e-9 * want.abs());
+    assert!(
+        (band[299] - want).abs() <= 1e-9 * want.abs(),
+        "{} vs {want}",
+        band[299]
+    );
+
+    let p2 = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/problem2_elevated_guideway.json");
+    let mut sim = guideway::Simulation::from_file(&p2).unwrap();
+    let dense = sim.static_solution(false).unwrap();
+    let band = sim.static_solution(true).unwrap();
+    let scale = dense.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(scale > 0.0);
+    for (i, (d, b)) in dense.iter().zip(&band).enumerate() {
+        assert!(
+            (d - b).abs() <= 1e-8 * scale,
+            "DOF {i}: dense {d}, banded {b}"
+        );
+    }
 }
 
 #[test]

@@ -15,6 +15,7 @@
 //! matrix form `C^T M C Yc'' + (2 C^T M C' + C^T D C) Yc' + (C^T M C'' + C^T D C' + C^T K C) Yc
 //! = C^T (F + G) - C^T M Y0'' - C^T D Y0' - C^T K Y0` and costs one pass over the elements.
 
+pub mod banded;
 pub mod build;
 pub mod dofmap;
 pub mod mass;
@@ -403,6 +404,75 @@ impl System {
             Err(e @ IntegratorError::TooLarge(_)) => Err(e),
             _ => Ok(()),
         }
+    }
+
+    /// Structural pattern of `da/dq` at rest at time `t`, symmetrized: `adj[j]` lists the
+    /// reduced DOFs whose acceleration may depend on `q[j]` or on which `a[j]` may depend.
+    /// An element couples the reduced DOFs of all its full DOFs (a contact point: the modes of
+    /// the span it is on at `t`), a mass term those of its two DOFs; the mass solve spreads a
+    /// row over its mass block. `None` if the pattern would hold more than `max_entries`
+    /// entries (it is then no use for a band anyway).
+    pub fn jacobian_pattern(
+        &mut self,
+        t: f64,
+        max_entries: usize,
+    ) -> Result<Option<Vec<Vec<usize>>>, IntegratorError> {
+        self.frame(t)?;
+        let n = self.nfree();
+        let reduced = |sys: &System, i: usize, out: &mut Vec<usize>| {
+            for &(p, _) in sys.terms(i) {
+                match p {
+                    Prim::Free(j) => out.push(j),
+                    Prim::Contact(c) => {
+                        if let Some(si) = sys.scratch.contacts[c].span {
+                            out.extend(&sys.lines[sys.contacts[c].line].spans[si].modes);
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        };
+        let mut groups: Vec<Vec<usize>> = self.elements.iter().map(|e| e.dofs()).collect();
+        groups.extend(self.mass_terms.iter().map(|&(i, j, _)| vec![i, j]));
+        let Some(solver) = self.scratch.solver.as_ref() else {
+            return Err(IntegratorError::Singular {
+                what: "mass solver not built".into(),
+                t,
+            });
+        };
+        let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
+        let mut entries = 0usize;
+        let (mut cols, mut rows): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
+        for g in &groups {
+            cols.clear();
+            for &i in g {
+                reduced(self, i, &mut cols);
+            }
+            cols.sort_unstable();
+            cols.dedup();
+            rows.clear();
+            for &j in &cols {
+                rows.extend(&solver.blocks[solver.place[j].0].dofs);
+            }
+            rows.sort_unstable();
+            rows.dedup();
+            // Both directions, for the symmetric ordering.
+            entries = entries.saturating_add(rows.len().saturating_mul(cols.len()) * 2);
+            if entries > max_entries {
+                return Ok(None);
+            }
+            for &r in &rows {
+                for &c in &cols {
+                    adj[r].push(c);
+                    adj[c].push(r);
+                }
+            }
+        }
+        for a in &mut adj {
+            a.sort_unstable();
+            a.dedup();
+        }
+        Ok(Some(adj))
     }
 
     /// Keep the last acceleration evaluation for an observer that evaluates at the states the
