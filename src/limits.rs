@@ -157,7 +157,7 @@ pub fn check_run(
         fmt_num(end),
         span_src.note
     );
-    if !(size.steps <= MAX_STEPS) {
+    if size.steps.is_nan() || size.steps > MAX_STEPS {
         // The step is the usual culprit; name the end time when the step is ordinary.
         let path = if step < 1e-9 {
             "$.options.step"
@@ -179,7 +179,7 @@ pub fn check_run(
     } else {
         "$.options.step"
     };
-    if !(size.record_bytes <= MAX_OUTPUT_BYTES) {
+    if size.record_bytes.is_nan() || size.record_bytes > MAX_OUTPUT_BYTES {
         return over(
             path,
             format!(
@@ -192,7 +192,7 @@ pub fn check_run(
             ),
         );
     }
-    if !(size.csv_bytes <= MAX_CSV_BYTES) {
+    if size.csv_bytes.is_nan() || size.csv_bytes > MAX_CSV_BYTES {
         return over(
             path,
             format!(

@@ -991,8 +991,9 @@ impl Simulation {
                 self.sys.accel(t, &q, &zero, &mut am)?;
                 for &(p, keep, h) in &group {
                     q[perm[p]] = keep;
-                    for r in p.saturating_sub(b)..=(p + b).min(n - 1) {
-                        let i = perm[r];
+                    let lo = p.saturating_sub(b);
+                    let hi = (p + b).min(n - 1);
+                    for (r, &i) in perm.iter().enumerate().take(hi + 1).skip(lo) {
                         jac.set(r, p, (ap[i] - am[i]) / (2.0 * h));
                     }
                 }

@@ -135,6 +135,7 @@ impl BandLu {
     }
 
     /// Solve `A x = rhs` in place after [`BandLu::factor`].
+    #[allow(clippy::needless_range_loop)] // i, j index the band and x alike
     pub fn solve(&self, x: &mut [f64]) {
         let (n, b) = (self.n, self.b);
         for k in 0..n {
