@@ -325,3 +325,23 @@ fn a_large_model_runs_with_an_explicit_method() {
     let csv = std::fs::read_to_string(d.join("out/results.csv")).unwrap();
     assert_eq!(csv.lines().count(), 12); // header + 0..0.01 s at 1 ms
 }
+
+/// Values in messages: a negative step of -1e300 or an end time before a start time of 1e300
+/// prints in `{:e}` form, not as 301 digits.
+#[test]
+fn model_errors_print_large_values_in_e_form() {
+    let err = |f: &dyn Fn(&mut Value)| {
+        let m = problem1_with(|m| f(m));
+        match guideway::Simulation::from_json_str(&m.to_string(), Path::new("."), "m.json") {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("accepted"),
+        }
+    };
+    let e = err(&|m| m["options"]["step"] = json!(-1e300));
+    assert!(e.contains("$.options.step: must be > 0, got -1e300"), "{e}");
+    let e = err(&|m| {
+        m["options"]["start_time"] = json!(1e300);
+        m["options"]["end_time"] = json!(1.0);
+    });
+    assert!(e.contains("must be > start_time (1e300), got 1"), "{e}");
+}

@@ -211,7 +211,7 @@ pub fn positive(file: &str, path: &str, value: f64) -> Result<f64, ModelError> {
         Err(ModelError::new(
             file,
             path,
-            format!("must be > 0, got {value}"),
+            format!("must be > 0, got {}", crate::limits::fmt_num(value)),
         ))
     }
 }
@@ -224,7 +224,7 @@ pub fn non_negative(file: &str, path: &str, value: f64) -> Result<f64, ModelErro
         Err(ModelError::new(
             file,
             path,
-            format!("must be >= 0, got {value}"),
+            format!("must be >= 0, got {}", crate::limits::fmt_num(value)),
         ))
     }
 }
@@ -266,7 +266,10 @@ pub fn finite(file: &str, path: &str, value: f64) -> Result<f64, ModelError> {
         Err(ModelError::new(
             file,
             path,
-            format!("must be a finite number, got {value}"),
+            format!(
+                "must be a finite number, got {}",
+                crate::limits::fmt_num(value)
+            ),
         ))
     }
 }

@@ -16,7 +16,8 @@ pub fn validate(m: &Model, file: &str) -> Result<(), ModelError> {
             "$.options.end_time",
             format!(
                 "must be > start_time ({}), got {}",
-                o.start_time, o.end_time
+                crate::limits::fmt_num(o.start_time),
+                crate::limits::fmt_num(o.end_time)
             ),
         ));
     }
