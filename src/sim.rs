@@ -193,7 +193,7 @@ impl Simulation {
     }
 
     fn from_value(source: Value, model: Model, base_dir: &Path, file: &str) -> Result<Simulation> {
-        let sys = System::build(&model, base_dir, file)?;
+        let mut sys = System::build(&model, base_dir, file)?;
         let Meters {
             meters,
             inputs: meter_inputs,
@@ -206,6 +206,7 @@ impl Simulation {
             file,
             "$.outputs.channels",
         )?;
+        check_sizes(&mut sys, &model, &source, file, channels.len())?;
         let fmi = model.fmi.clone().unwrap_or_default();
         let fmi_outputs = match &fmi.outputs {
             Some(names) => {
@@ -450,7 +451,8 @@ impl Simulation {
         let h = self.model.options.step;
         if w * h > limit {
             self.sys.warnings.push(format!(
-                "$.options.step = {h}: beyond the stability limit of {} for the highest mode ({:.1} Hz): omega h = {:.2} > {:.3}; use a step below {:.3e} s or an implicit method (newmark, generalized_alpha, trapezoid)",
+                "$.options.step = {}: beyond the stability limit of {} for the highest mode ({:.1} Hz): omega h = {:.2} > {:.3}; use a step below {:.3e} s or an implicit method (newmark, generalized_alpha, trapezoid)",
+                crate::limits::fmt_num(h),
                 self.integ.name(),
                 w / (2.0 * std::f64::consts::PI),
                 w * h,
@@ -655,6 +657,9 @@ impl Simulation {
         }
         let model = model_from_value(&src, &self.file)?;
         let mut sys = System::build(&model, &self.base_dir, &self.file)?;
+        // A tunable options.step or end time set through fmi2SetReal meets the same bounds as
+        // the model file (else a step of 1e-300 makes the next fmi2DoStep never return).
+        check_sizes(&mut sys, &model, &src, &self.file, self.channels.len())?;
         if sys.nfree() != self.sys.nfree() {
             return Err(Error::Usage(
                 "a parameter changed the number of DOFs: only values may change, not the structure"
@@ -863,9 +868,29 @@ impl Simulation {
         Ok(())
     }
 
+    /// The static equilibrium at the start: dense Newton up to
+    /// [`crate::limits::MAX_DENSE_DOFS`] independent DOFs, banded above.
+    fn static_equilibrium(&mut self) -> Result<()> {
+        let banded = self.sys.nfree() > crate::limits::MAX_DENSE_DOFS;
+        self.state.q = self.static_solution(banded)?;
+        Ok(())
+    }
+
+    /// The static displacements by the dense or the banded Newton iteration (both are public
+    /// so that tests can hold the banded path against the dense one on a small model).
+    pub fn static_solution(&mut self, banded: bool) -> Result<Vec<f64>> {
+        let r = if banded {
+            self.static_banded()
+        } else {
+            self.static_dense()
+        };
+        self.sys.invalidate();
+        r
+    }
+
     /// Newton on the reduced accelerations at rest: a(q, 0) = 0, central-difference Jacobian
     /// (central, so that a one-sided contact exactly at touch still shows half its stiffness).
-    fn static_equilibrium(&mut self) -> Result<()> {
+    fn static_dense(&mut self) -> Result<Vec<f64>> {
         use crate::integrators::Dynamics;
         let n = self.sys.nfree();
         let t = self.state.t;
@@ -874,6 +899,9 @@ impl Simulation {
         let mut a = vec![0.0; n];
         let mut ap = vec![0.0; n];
         let mut am = vec![0.0; n];
+        // Checked at load too (`check_sizes`); here so that no path reaches the allocation.
+        crate::limits::check_dense(n, STATIC_JACOBIAN, STATIC_INSTEAD)
+            .map_err(IntegratorError::TooLarge)?;
         for it in 0..60 {
             self.sys.accel(t, &q, &zero, &mut a)?;
             let mut jac = nalgebra::DMatrix::<f64>::zeros(n, n);
@@ -915,8 +943,90 @@ impl Simulation {
                 .into());
             }
             if big < 1e-10 && it > 0 {
-                self.state.q = q;
-                return Ok(());
+                return Ok(q);
+            }
+        }
+        Err(IntegratorError::NewtonFailed {
+            t,
+            iterations: 60,
+            residual: a.iter().fold(0.0, |m: f64, x| m.max(x.abs())),
+        }
+        .into())
+    }
+
+    /// The Newton iteration of [`Simulation::static_dense`] with a banded Jacobian in the
+    /// reverse Cuthill-McKee order of the structural pattern ([`crate::system::banded`]):
+    /// `2 (2b + 1)` evaluations and `n (3b + 1)` numbers per Jacobian instead of `2n` and `n^2`.
+    fn static_banded(&mut self) -> Result<Vec<f64>> {
+        use crate::integrators::Dynamics;
+        use crate::system::banded::BandLu;
+        let n = self.sys.nfree();
+        let t = self.state.t;
+        let (perm, b) = static_band(&mut self.sys, t)?;
+        let zero = vec![0.0; n];
+        let mut q = vec![0.0; n];
+        let mut a = vec![0.0; n];
+        let mut ap = vec![0.0; n];
+        let mut am = vec![0.0; n];
+        let mut x = vec![0.0; n];
+        let mut group: Vec<(usize, f64, f64)> = Vec::new();
+        let stride = 2 * b + 1;
+        for it in 0..60 {
+            self.sys.accel(t, &q, &zero, &mut a)?;
+            let mut jac = BandLu::zeros(n, b);
+            // Columns `stride` apart touch disjoint rows: perturb them together.
+            for c in 0..stride.min(n) {
+                group.clear();
+                for p in (c..n).step_by(stride) {
+                    let j = perm[p];
+                    group.push((p, q[j], 1e-7 * q[j].abs().max(1e-3)));
+                }
+                for &(p, keep, h) in &group {
+                    q[perm[p]] = keep + h;
+                }
+                self.sys.accel(t, &q, &zero, &mut ap)?;
+                for &(p, keep, h) in &group {
+                    q[perm[p]] = keep - h;
+                }
+                self.sys.accel(t, &q, &zero, &mut am)?;
+                for &(p, keep, h) in &group {
+                    q[perm[p]] = keep;
+                    let lo = p.saturating_sub(b);
+                    let hi = (p + b).min(n - 1);
+                    for (r, &i) in perm.iter().enumerate().take(hi + 1).skip(lo) {
+                        jac.set(r, p, (ap[i] - am[i]) / (2.0 * h));
+                    }
+                }
+            }
+            if !jac.factor() {
+                return Err(IntegratorError::Singular {
+                    what:
+                        "static equilibrium (a DOF without stiffness, e.g. a free rigid-body mode?)"
+                            .into(),
+                    t,
+                }
+                .into());
+            }
+            for (r, &i) in perm.iter().enumerate() {
+                x[r] = -a[i];
+            }
+            jac.solve(&mut x);
+            let mut big = 0.0f64;
+            for (r, &i) in perm.iter().enumerate() {
+                q[i] += x[r];
+                big = big.max(x[r].abs() / q[i].abs().max(1e-6));
+            }
+            if let Some(i) = q.iter().position(|x| !x.is_finite()) {
+                return Err(IntegratorError::NonFinite {
+                    t,
+                    dof: self.sys.dof_name(i),
+                    value: q[i],
+                    step: 0.0,
+                }
+                .into());
+            }
+            if big < 1e-10 && it > 0 {
+                return Ok(q);
             }
         }
         Err(IntegratorError::NewtonFailed {
@@ -948,6 +1058,8 @@ impl Simulation {
         if !t.is_finite() {
             return Err(Error::Usage(format!("target time {t} is not finite")));
         }
+        crate::limits::check_advance(self.state.t, t, self.model.options.step)
+            .map_err(IntegratorError::TooLarge)?;
         self.cache = None;
         let ctl = StepControl {
             h: self.model.options.step,
@@ -1130,6 +1242,99 @@ impl Simulation {
         }
         Ok(rec)
     }
+}
+
+/// The band ordering of the static Jacobian (`perm[new] = old`, half bandwidth), refused past
+/// [`crate::limits::check_band`]'s limits.
+fn static_band(
+    sys: &mut System,
+    t: f64,
+) -> std::result::Result<(Vec<usize>, usize), IntegratorError> {
+    let n = sys.nfree();
+    let max_entries = crate::limits::max_pattern_entries(n);
+    let pattern = sys.jacobian_pattern(t, max_entries);
+    sys.invalidate_all();
+    let adj = pattern?.ok_or_else(|| {
+        IntegratorError::TooLarge(format!(
+            "the Jacobian of the static equilibrium solve of {n} DOFs couples more than {} pairs of DOFs, too many for a banded solve; {STATIC_INSTEAD}",
+            crate::limits::fmt_num(max_entries as f64)
+        ))
+    })?;
+    let perm = crate::system::banded::rcm(&adj);
+    let b = crate::system::banded::bandwidth(&adj, &perm);
+    crate::limits::check_band(n, b, STATIC_JACOBIAN, STATIC_INSTEAD)
+        .map_err(IntegratorError::TooLarge)?;
+    Ok((perm, b))
+}
+
+const STATIC_JACOBIAN: &str = "the Jacobian of the static equilibrium solve";
+const STATIC_INSTEAD: &str = "use \"initial\": \"zero\" (or \"values\", or a state file from a settling run written by simulate --save-state)";
+
+/// Refuse at load what the run could not hold or finish (see [`crate::limits`]): dense matrices
+/// past the limit, and more steps, samples or output bytes than the limits allow. `source` is
+/// the model's JSON before the trains are expanded (to tell where the end time came from).
+fn check_sizes(
+    sys: &mut System,
+    model: &Model,
+    source: &Value,
+    file: &str,
+    channels: usize,
+) -> std::result::Result<(), ModelError> {
+    use crate::limits::{check_dense, check_run, fmt_num, SpanSource};
+    let n = sys.nfree();
+    if matches!(model.initial, Initial::Static) && n > crate::limits::MAX_DENSE_DOFS {
+        // Past the dense limit the static solve is banded: refuse now if the band is too wide.
+        static_band(sys, model.options.start_time)
+            .map_err(|e| ModelError::new(file, "$.initial", e.to_string()))?;
+    }
+    let integ = model.options.integrator.build();
+    if !integ.is_explicit() {
+        check_dense(
+            n,
+            &format!("the {} iteration matrix", integ.name()),
+            "use an explicit method (rk4, or dormand_prince for an adaptive step)",
+        )
+        .map_err(|e| ModelError::new(file, "$.options.integrator", e))?;
+    }
+    sys.check_mass_size(model.options.start_time)
+        .map_err(|e| ModelError::new(file, "$.elements", e.to_string()))?;
+    let o = &model.options;
+    let mut span_src = SpanSource::default();
+    let own_end = source.pointer("/options/end_time").and_then(Value::as_f64);
+    if own_end != Some(o.end_time) {
+        let clearing: Vec<usize> = source
+            .get("trains")
+            .and_then(Value::as_array)
+            .map(|ts| {
+                (0..ts.len())
+                    .filter(|&k| ts[k].get("until_clear").is_some())
+                    .collect()
+            })
+            .unwrap_or_default();
+        if let [k, ..] = clearing[..] {
+            span_src = SpanSource {
+                path: if clearing.len() == 1 {
+                    format!("$.trains[{k}].until_clear")
+                } else {
+                    "$.trains".into()
+                },
+                note: format!(
+                    " (the end time until the train clears the guideway at options.speed = {})",
+                    fmt_num(o.speed)
+                ),
+            };
+        }
+    }
+    check_run(
+        file,
+        o.start_time,
+        o.end_time,
+        o.step,
+        model.outputs.interval,
+        channels,
+        &span_src,
+    )?;
+    Ok(())
 }
 
 /// A state file: the independent DOFs by name, (displacement, velocity).
