@@ -2,7 +2,8 @@
 //!
 //! Each `#[no_mangle]` function forwards to a generic one (`ffi::<M>`) so that the unit tests run
 //! the very same code with a mock model. Every call does, in order: catch unwinding (no panic
-//! crosses the boundary), reject a NULL instance, check the call sequence
+//! crosses the boundary), look the instance up in [`registry`] (NULL, freed and foreign
+//! pointers are refused, never dereferenced), check the call sequence
 //! ([`super::machine`]), convert pointers ([`slice`], [`slice_mut`], [`c_string`]), call one
 //! safe [`Instance`] method, map its result to `fmi2Status`, and pass queued messages to the
 //! environment's logger with the format `"%s"`.
@@ -19,20 +20,37 @@ use crate::sim::Simulation;
 use fmi_sys::fmi2::*;
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::{Arc, Mutex, PoisonError, TryLockError};
 
-const COMPONENT_MAGIC: u64 = 0x4757_494e_5354_0001; // "GWINST", 1
-const STATE_MAGIC: u64 = 0x4757_5354_4154_0001; // "GWSTAT", 1
-
-/// What an `fmi2Component` points to: the safe instance and the environment's callbacks.
+/// What an `fmi2Component` names (through [`registry`], never by dereferencing it): the
+/// environment's logger, fixed at fmi2Instantiate, and the instance behind its own lock.
 struct Component<M: FmuModel> {
-    magic: u64,
+    log: Logger,
+    live: Mutex<Live<M>>,
+}
+
+/// The mutable part of a [`Component`].
+struct Live<M: FmuModel> {
     inst: Instance<M>,
-    logger: fmi2CallbackLogger,
-    env: fmi2ComponentEnvironment,
-    c_name: CString,
     /// Test hook: the function this instance panics in (see [`PANIC_HOOK_VAR`]).
     panic_at: Option<String>,
 }
+
+/// The environment's logger and what it is called with.
+struct Logger {
+    logger: fmi2CallbackLogger,
+    env: Env,
+    c_name: CString,
+}
+
+/// The master's `componentEnvironment`: opaque here, only handed back to its logger.
+struct Env(fmi2ComponentEnvironment);
+// SAFETY: guideway never reads or writes through the pointer; it only passes the value back to
+// the master's logger, from whichever thread the master calls the instance on (FMI 2.0 section
+// 2.1.5 lets it use any thread, one call at a time).
+unsafe impl Send for Env {}
+// SAFETY: as for Send: a shared reference only copies the pointer value.
+unsafe impl Sync for Env {}
 
 /// Test hook, read once at fmi2Instantiate: `<instance name>/<function>` (e.g.
 /// `victim/fmi2DoStep`) makes that one instance panic inside that function, to test that the
@@ -40,20 +58,104 @@ struct Component<M: FmuModel> {
 #[doc(hidden)]
 pub const PANIC_HOOK_VAR: &str = "GUIDEWAY_FMI_TEST_PANIC";
 
-/// What an `fmi2FMUstate` points to.
+/// What an `fmi2FMUstate` names (through [`registry`]). The lock lets fmi2GetFMUstate
+/// overwrite a state in place.
 struct StateBox<S> {
-    magic: u64,
     guid: String,
-    saved: Saved<S>,
+    saved: Mutex<Saved<S>>,
 }
 
-impl<M: FmuModel> Component<M> {
+/// The live instances and FMU states of this library, by the handle the master holds.
+///
+/// The one process-wide state: a lock over two maps from handle to shared pointer, holding no
+/// model state of its own (each instance's model sits in its [`Component`] behind its own
+/// lock). A handle is the address of its `Arc`'s contents, so it is unique in the process while
+/// live, also across several guideway FMUs loaded at once (each library has its own registry
+/// and refuses the others' handles). Handles are looked up, never dereferenced: a freed one
+/// (fmi2FreeInstance twice, fmi2Terminate after fmi2FreeInstance), a pointer this library never
+/// handed out, or one of the wrong kind is simply absent, whatever the memory behind it holds.
+/// Limit: once freed, an address may be reused by a later fmi2Instantiate, and a stale handle
+/// then names that new instance, as a pointer does in any C FMU.
+///
+/// Concurrency: a call clones the `Arc` under the registry lock and releases it, then takes the
+/// instance's lock with `try_lock`. fmi2FreeInstance unregisters first, so a call racing it
+/// either finds the instance absent (fmi2Error) or keeps it alive until it returns; two calls
+/// on one instance at once (FMI 2.0 section 2.1.5 forbids it) get fmi2Error for the second,
+/// never a wait, so a logger that calls back into its own instance cannot deadlock.
+mod registry {
+    use std::any::Any;
+    use std::collections::BTreeMap;
+    use std::ffi::c_void;
+    use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
+
+    type Shared = Arc<dyn Any + Send + Sync>;
+
+    /// Which map a handle is looked up in.
+    #[derive(Clone, Copy)]
+    pub enum Kind {
+        Instance,
+        State,
+    }
+
+    struct Maps {
+        instances: BTreeMap<usize, Shared>,
+        states: BTreeMap<usize, Shared>,
+    }
+
+    static LIVE: Mutex<Maps> = Mutex::new(Maps {
+        instances: BTreeMap::new(),
+        states: BTreeMap::new(),
+    });
+
+    /// Run `f` on one map under the lock (which is held only here, for map operations that
+    /// cannot panic short of running out of memory; a poisoned lock still holds valid maps).
+    fn with<R>(kind: Kind, f: impl FnOnce(&mut BTreeMap<usize, Shared>) -> R) -> R {
+        let mut maps: MutexGuard<'_, Maps> = LIVE.lock().unwrap_or_else(PoisonError::into_inner);
+        match kind {
+            Kind::Instance => f(&mut maps.instances),
+            Kind::State => f(&mut maps.states),
+        }
+    }
+
+    /// Register `x` and return its handle (never NULL: the address of a live allocation).
+    pub fn insert<T: Any + Send + Sync>(kind: Kind, x: T) -> *mut c_void {
+        let a = Arc::new(x);
+        let h = Arc::as_ptr(&a) as *const u8 as usize;
+        with(kind, |m| m.insert(h, a));
+        h as *mut c_void
+    }
+
+    /// The live `T` behind handle `h`, if any.
+    pub fn get<T: Any + Send + Sync>(kind: Kind, h: *mut c_void) -> Option<Arc<T>> {
+        with(kind, |m| m.get(&(h as usize)).cloned())?
+            .downcast()
+            .ok()
+    }
+
+    /// Unregister the `T` behind `h` and return it; `None` (and nothing changed) if `h` is not
+    /// a live `T`.
+    pub fn remove<T: Any + Send + Sync>(kind: Kind, h: *mut c_void) -> Option<Arc<T>> {
+        with(kind, |m| {
+            let k = h as usize;
+            if m.get(&k)?.is::<T>() {
+                m.remove(&k)
+            } else {
+                None
+            }
+        })?
+        .downcast()
+        .ok()
+    }
+}
+use registry::Kind;
+
+impl Logger {
     /// Pass queued messages to the logger, if the environment gave one.
-    fn flush(&mut self) {
-        let messages = self.inst.take_messages();
+    fn flush<M: FmuModel>(&self, inst: &mut Instance<M>) {
+        let messages = inst.take_messages();
         if let Some(log) = self.logger {
             for (status, cat, text) in messages {
-                emit(log, self.env, &self.c_name, status, cat.name(), &text);
+                emit(log, self.env.0, &self.c_name, status, cat.name(), &text);
             }
         }
     }
@@ -149,9 +251,13 @@ pub(crate) mod ffi {
 
     /// Run `body` on the instance behind `c` as function `f`.
     ///
+    /// `c` may be any value: it is looked up in [`registry`], never dereferenced, and NULL, a
+    /// freed instance or a pointer this library never returned answers fmi2Error. No logger is
+    /// called then: none is known for it (a freed instance's environment may be gone too).
+    ///
     /// # Safety
-    /// `c` must be NULL or a component returned by [`instantiate`] with the same `M` and not
-    /// yet freed, and not be in use by another thread (FMI 2.0 section 2.1.5).
+    /// The pointer arguments `body` reads must be as FMI 2.0 section 2.1.5 states (arrays of the
+    /// announced length, NUL-terminated strings).
     pub unsafe fn call<M: FmuModel>(
         c: fmi2Component,
         f: Function,
@@ -160,44 +266,70 @@ pub(crate) mod ffi {
         if c.is_null() {
             return Status::Error.code();
         }
-        let comp = c as *mut Component<M>;
-        // SAFETY: per this function's contract `comp` is a live, exclusively used Component<M>.
-        if unsafe { (*comp).magic } != COMPONENT_MAGIC {
-            return Status::Error.code();
+        match catch_unwind(AssertUnwindSafe(|| {
+            registry::get::<Component<M>>(Kind::Instance, c)
+        })) {
+            Ok(Some(comp)) => call_on(&comp, f, body).code(),
+            _ => Status::Error.code(),
         }
+    }
+
+    /// [`call`] on a looked-up instance.
+    fn call_on<M: FmuModel>(
+        comp: &Component<M>,
+        f: Function,
+        body: impl FnOnce(&mut Instance<M>) -> Result<Status, FmiError>,
+    ) -> Status {
+        let mut live = match comp.live.try_lock() {
+            Ok(g) => g,
+            // A panic is caught inside the lock (below), so this is not expected; the instance
+            // is whole in any case (a caught panic moves it to the error state).
+            Err(TryLockError::Poisoned(p)) => p.into_inner(),
+            // Another call on this instance is running (another thread, or this one from inside
+            // the logger). Not logged: the logger may be what called back in.
+            Err(TryLockError::WouldBlock) => return Status::Error,
+        };
+        let live = &mut *live;
         let result = catch_unwind(AssertUnwindSafe(|| {
-            // SAFETY: as above; the reference ends with this closure.
-            let comp = unsafe { &mut *comp };
-            if comp.panic_at.as_deref() == Some(f.name()) {
+            if live.panic_at.as_deref() == Some(f.name()) {
                 panic!(
                     "test hook {PANIC_HOOK_VAR}: {} panics in {}",
-                    comp.inst.name(),
+                    live.inst.name(),
                     f.name()
                 );
             }
-            let status = match comp.inst.check(f).and_then(|()| body(&mut comp.inst)) {
+            let status = match live.inst.check(f).and_then(|()| body(&mut live.inst)) {
                 Ok(s) => s,
-                Err(e) => comp.inst.fail(f, e),
+                Err(e) => live.inst.fail(f, e),
             };
-            comp.flush();
+            comp.log.flush(&mut live.inst);
             status
         }));
         match result {
-            Ok(s) => s.code(),
+            Ok(s) => s,
             Err(panic) => {
                 let why = panic_message(&panic);
                 let _ = catch_unwind(AssertUnwindSafe(|| {
-                    // SAFETY: as above; the first reference ended when the closure unwound.
-                    let comp = unsafe { &mut *comp };
                     // No state is shared between instances, so a panic can have corrupted this
                     // instance only: fmi2Error (reset or free it), not fmi2Fatal.
                     let e = FmiError::error(format!("internal error (panic): {why}"));
-                    comp.inst.fail(f, e);
-                    comp.flush();
+                    live.inst.fail(f, e);
+                    comp.log.flush(&mut live.inst);
                 }));
-                Status::Error.code()
+                Status::Error
             }
         }
+    }
+
+    /// Read access to a live instance, for the unit tests.
+    #[cfg(test)]
+    pub(crate) fn with_instance<M: FmuModel, R>(
+        c: fmi2Component,
+        f: impl FnOnce(&Instance<M>) -> R,
+    ) -> Option<R> {
+        let comp = registry::get::<Component<M>>(Kind::Instance, c)?;
+        let live = comp.live.lock().ok()?;
+        Some(f(&live.inst))
     }
 
     fn panic_message(p: &Box<dyn std::any::Any + Send>) -> String {
@@ -264,27 +396,30 @@ pub(crate) mod ffi {
                 .ok()
                 .and_then(|v| v.strip_prefix(&format!("{name}/")).map(str::to_string));
             let inst = Instance::new(&name, model_guid, model, logging_on != 0);
-            let comp = Box::new(Component { magic: COMPONENT_MAGIC, inst, logger, env, c_name, panic_at });
-            Box::into_raw(comp) as fmi2Component
+            let log = Logger { logger, env: Env(env), c_name };
+            let live = Mutex::new(Live { inst, panic_at });
+            registry::insert(Kind::Instance, Component { log, live })
         }))
         .unwrap_or(std::ptr::null_mut())
     }
 
-    /// fmi2FreeInstance.
-    ///
-    /// # Safety
-    /// As for [`call`]; `c` is invalid afterwards.
-    pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
+    /// fmi2FreeInstance. `c` may be any value: a handle that is not a live instance (NULL, freed
+    /// already, never returned by fmi2Instantiate) is left alone. The function returns void,
+    /// so there is no status to answer, and no logger is known for such a handle.
+    pub fn free_instance<M: FmuModel>(c: fmi2Component) {
         if c.is_null() {
             return;
         }
-        // Log an out-of-sequence call but free anyway: leaking helps nobody.
-        // SAFETY: per this function's contract.
-        unsafe { call::<M>(c, Function::FreeInstance, |_| Ok(Status::Ok)) };
         let _ = catch_unwind(AssertUnwindSafe(|| {
-            // SAFETY: `c` came from Box::into_raw in `instantiate` and is freed exactly once.
-            let mut comp = unsafe { Box::from_raw(c as *mut Component<M>) };
-            comp.magic = 0;
+            // Unregistered first, so a second fmi2FreeInstance, or any call after this one,
+            // finds it absent. A call racing this one on another thread holds its own `Arc`:
+            // the instance is dropped when the last of them ends.
+            let Some(comp) = registry::remove::<Component<M>>(Kind::Instance, c) else {
+                return;
+            };
+            // Log an out-of-sequence call but free anyway: leaking helps nobody.
+            call_on(&comp, Function::FreeInstance, |_| Ok(Status::Ok));
+            drop(comp);
         }));
     }
 
@@ -436,23 +571,20 @@ pub(crate) mod ffi {
         }
     }
 
-    /// Check an `fmi2FMUstate` handed back by the master.
-    ///
-    /// # Safety
-    /// `s` must be NULL or a state allocated by [`get_state`] or [`deserialize_state`] with the
-    /// same `M`, not yet freed.
-    unsafe fn state_ref<'a, M: FmuModel>(
+    /// The live FMU state behind `s`, if it belongs to this instance's model. Like an instance,
+    /// `s` is looked up in [`registry`], never dereferenced.
+    fn state_ref<M: FmuModel>(
         inst: &Instance<M>,
         s: fmi2FMUstate,
-    ) -> Result<&'a mut StateBox<M::State>, FmiError> {
+    ) -> Result<Arc<StateBox<M::State>>, FmiError> {
         if s.is_null() {
             return Err(FmiError::error("FMU state is NULL"));
         }
-        // SAFETY: per this function's contract.
-        let b = unsafe { &mut *(s as *mut StateBox<M::State>) };
-        if b.magic != STATE_MAGIC {
-            return Err(FmiError::error("not an FMU state of this FMU (bad magic)"));
-        }
+        let b = registry::get::<StateBox<M::State>>(Kind::State, s).ok_or_else(|| {
+            FmiError::error(format!(
+                "FMU state {s:?} is not a live FMU state of this FMU (freed, or never returned by fmi2GetFMUstate or fmi2DeSerializeFMUstate)"
+            ))
+        })?;
         if b.guid != inst.guid() {
             return Err(FmiError::error(format!(
                 "FMU state belongs to model {}, this instance is model {}",
@@ -461,6 +593,23 @@ pub(crate) mod ffi {
             )));
         }
         Ok(b)
+    }
+
+    /// A copy of the state behind `s` (see [`state_ref`]).
+    fn saved<M: FmuModel>(
+        inst: &Instance<M>,
+        s: fmi2FMUstate,
+    ) -> Result<Saved<M::State>, FmiError> {
+        let b = state_ref(inst, s)?;
+        let saved = b.saved.lock().unwrap_or_else(PoisonError::into_inner);
+        Ok(saved.clone())
+    }
+
+    /// Register a new FMU state of this instance's model.
+    fn new_state<M: FmuModel>(inst: &Instance<M>, saved: Saved<M::State>) -> fmi2FMUstate {
+        let guid = inst.guid().to_string();
+        let saved = Mutex::new(saved);
+        registry::insert(Kind::State, StateBox { guid, saved })
     }
 
     pub unsafe fn get_state<M: FmuModel>(c: fmi2Component, out: *mut fmi2FMUstate) -> fmi2Status {
@@ -473,14 +622,10 @@ pub(crate) mod ffi {
                     .ok_or_else(|| FmiError::error("FMUstate argument is NULL"))?;
                 let saved = inst.get_state();
                 if out.is_null() {
-                    let b = Box::new(StateBox {
-                        magic: STATE_MAGIC,
-                        guid: inst.guid().to_string(),
-                        saved,
-                    });
-                    *out = Box::into_raw(b) as fmi2FMUstate;
+                    *out = new_state(inst, saved);
                 } else {
-                    state_ref::<M>(inst, *out)?.saved = saved;
+                    let b = state_ref(inst, *out)?;
+                    *b.saved.lock().unwrap_or_else(PoisonError::into_inner) = saved;
                 }
                 Ok(Status::Ok)
             })
@@ -488,18 +633,17 @@ pub(crate) mod ffi {
     }
 
     pub unsafe fn set_state<M: FmuModel>(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
-        // SAFETY: per `call`'s and `state_ref`'s contracts.
+        // SAFETY: per `call`'s contract.
         unsafe {
             call::<M>(c, Function::SetFmuState, |inst| {
-                let saved = state_ref::<M>(inst, s)?.saved.clone();
+                let saved = saved(inst, s)?;
                 inst.set_state(&saved).map(|()| Status::Ok)
             })
         }
     }
 
     pub unsafe fn free_state<M: FmuModel>(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
-        // SAFETY: per `call`'s and `state_ref`'s contracts; `s` is NULL or points to the master's
-        // state pointer.
+        // SAFETY: per `call`'s contract; `s` is NULL or points to the master's state pointer.
         unsafe {
             call::<M>(c, Function::FreeFmuState, |inst| {
                 let Some(p) = s.as_mut() else {
@@ -508,9 +652,11 @@ pub(crate) mod ffi {
                 if p.is_null() {
                     return Ok(Status::Ok);
                 }
-                let b = state_ref::<M>(inst, *p)?;
-                b.magic = 0;
-                drop(Box::from_raw(b as *mut StateBox<M::State>));
+                state_ref(inst, *p)?;
+                // Gone from the registry: a second free, or any use, of the old pointer is
+                // refused. (A concurrent free of the same state already removed it: refused.)
+                registry::remove::<StateBox<M::State>>(Kind::State, *p)
+                    .ok_or_else(|| FmiError::error("FMU state freed by another call meanwhile"))?;
                 *p = std::ptr::null_mut();
                 Ok(Status::Ok)
             })
@@ -525,7 +671,7 @@ pub(crate) mod ffi {
         // SAFETY: per `call`'s and `state_ref`'s contracts; `size` is NULL or writable.
         unsafe {
             call::<M>(c, Function::SerializedFmuStateSize, |inst| {
-                let bytes = inst.serialize_state(&state_ref::<M>(inst, s)?.saved)?;
+                let bytes = inst.serialize_state(&saved(inst, s)?)?;
                 *size
                     .as_mut()
                     .ok_or_else(|| FmiError::error("size argument is NULL"))? = bytes.len();
@@ -543,7 +689,7 @@ pub(crate) mod ffi {
         // SAFETY: per `call`'s and `state_ref`'s contracts; `buf` holds `size` writable bytes.
         unsafe {
             call::<M>(c, Function::SerializeFmuState, |inst| {
-                let bytes = inst.serialize_state(&state_ref::<M>(inst, s)?.saved)?;
+                let bytes = inst.serialize_state(&saved(inst, s)?)?;
                 if size < bytes.len() {
                     return Err(FmiError::error(format!(
                         "buffer of {size} bytes, the state needs {}",
@@ -571,12 +717,7 @@ pub(crate) mod ffi {
                     .ok_or_else(|| FmiError::error("FMUstate argument is NULL"))?;
                 let saved =
                     inst.deserialize_state(slice(buf as *const u8, size, "serializedState")?)?;
-                let b = Box::new(StateBox {
-                    magic: STATE_MAGIC,
-                    guid: inst.guid().to_string(),
-                    saved,
-                });
-                *out = Box::into_raw(b) as fmi2FMUstate;
+                *out = new_state(inst, saved);
                 Ok(Status::Ok)
             })
         }
@@ -662,9 +803,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    // SAFETY: the master upholds the FMI calling contract that `ffi::call` documents.
-    unsafe { ffi::free_instance::<M>(c) }
+pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    ffi::free_instance::<M>(c)
 }
 
 #[no_mangle]

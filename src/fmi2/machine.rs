@@ -158,9 +158,9 @@ pub fn check(f: Function, state: State) -> Result<(), FmiError> {
     if allowed(f) & state.bit() != 0 {
         Ok(())
     } else {
+        // The caller's `Instance::fail` prefixes the function name.
         Err(FmiError::error(format!(
-            "{}: illegal call sequence: not allowed in state {state:?}",
-            f.name()
+            "illegal call sequence: not allowed in state {state:?}"
         )))
     }
 }
@@ -234,13 +234,14 @@ mod tests {
     }
 
     #[test]
-    fn refusal_names_function_and_state() {
+    fn refusal_names_the_state_and_leaves_the_function_to_the_caller() {
+        // `Instance::fail` prefixes the function name; the message must not name it again
+        // (see the exports test terminate_after_terminate_is_refused_naming_the_function_once).
         let e = check(DoStep, State::Instantiated).unwrap_err();
         assert_eq!(e.status, super::super::Status::Error);
-        assert!(
-            e.message.contains("fmi2DoStep") && e.message.contains("Instantiated"),
-            "{}",
-            e.message
+        assert_eq!(
+            e.message,
+            "illegal call sequence: not allowed in state Instantiated"
         );
     }
 }

@@ -9,7 +9,8 @@
 //! - [`instance`]: the safe per-instance logic (`Instance<M>`);
 //! - [`blob`]: the versioned, checksummed serialized FMU state;
 //! - [`uri`]: `file:` URI decoding for `fmuResourceLocation`;
-//! - [`exports`]: the `extern "C"` functions, the only unsafe code in the crate.
+//! - [`exports`]: the `extern "C"` functions and the registry of live instances and FMU
+//!   states, the only unsafe code in the crate.
 
 pub mod blob;
 pub mod exports;
@@ -24,10 +25,12 @@ use serde::Serialize;
 use std::path::Path;
 
 /// What the FMI layer needs from a simulation. Value reference = index into `variables()`.
-pub trait FmuModel: Sized {
+/// `Send + 'static` because instances and saved states live in the exports' registry and may be
+/// called from any thread (FMI 2.0 section 2.1.5).
+pub trait FmuModel: Sized + Send + 'static {
     /// Everything needed to continue bit-identically (time, states, integrator history,
     /// parameters, inputs).
-    type State: Clone + Serialize + DeserializeOwned;
+    type State: Clone + Serialize + DeserializeOwned + Send + 'static;
 
     /// Load the model from an FMU's `resources` directory. Returns the model and the GUID
     /// computed from the model file's bytes as packed.

@@ -152,9 +152,11 @@ impl Fmu {
             Ok(Fmu { c, _dir: dir, log })
         }
     }
-    fn inst(&self) -> &Instance<Mock> {
-        // SAFETY: `c` is a live Component<Mock> owned by this struct.
-        unsafe { &(*(self.c as *const Component<Mock>)).inst }
+    fn state(&self) -> State {
+        ffi::with_instance::<Mock, _>(self.c, |i| i.state()).expect("a live instance")
+    }
+    fn time(&self) -> f64 {
+        ffi::with_instance::<Mock, _>(self.c, |i| i.model().time()).expect("a live instance")
     }
     fn messages(&self) -> Vec<String> {
         self.log
@@ -192,9 +194,6 @@ impl Fmu {
     }
     fn step(&self, t: f64, h: f64) -> fmi2Status {
         unsafe { ffi::do_step::<Mock>(self.c, t, h) }
-    }
-    fn state(&self) -> State {
-        self.inst().state()
     }
     fn get_state(&self) -> fmi2FMUstate {
         let mut s: fmi2FMUstate = std::ptr::null_mut();
@@ -237,8 +236,7 @@ impl Fmu {
 
 impl Drop for Fmu {
     fn drop(&mut self) {
-        // SAFETY: `c` is live and freed once.
-        unsafe { ffi::free_instance::<Mock>(self.c) }
+        ffi::free_instance::<Mock>(self.c)
     }
 }
 
@@ -282,11 +280,7 @@ fn variable_communication_steps_land_exactly() {
     for h in [0.0137, 0.25, 1e-6, 0.3, 0.0004, 0.4362] {
         assert_eq!(f.step(t, h), OK, "{:?}", f.messages());
         t += h;
-        assert_eq!(
-            f.inst().model().time().to_bits(),
-            t.to_bits(),
-            "lands on t + h exactly"
-        );
+        assert_eq!(f.time().to_bits(), t.to_bits(), "lands on t + h exactly");
     }
     let x = f.get(mock::VR_X);
     assert!((x - closed_form(4.0, 0.4, 1.0, 0.0, 0.0, t)).abs() < TOL);
@@ -397,7 +391,7 @@ fn rollback_is_bit_identical() {
     let s = f.get_state();
     let a = f.run(0.5, 1.0, 0.01);
     assert_eq!(unsafe { ffi::set_state::<Mock>(f.c, s) }, OK);
-    assert_eq!(f.inst().model().time(), 0.5);
+    assert_eq!(f.time(), 0.5);
     let b = f.run(0.5, 1.0, 0.01);
     assert_eq!(a.to_bits(), b.to_bits());
     // fmi2GetFMUstate into an existing state overwrites it in place.
@@ -734,4 +728,208 @@ fn foreign_fmu_state_pointer_is_refused() {
     assert_eq!(unsafe { ffi::set_state::<Mock>(f.c, s) }, ERROR);
     assert!(f.messages().iter().any(|m| m.contains("belongs to model")));
     other.free_state(s);
+}
+
+/// Every instance function on handle `c`, each answering `want` (fmi2FreeInstance aside).
+fn every_function_answers(c: fmi2Component, want: fmi2Status) {
+    let vr = 0u32;
+    let mut x = 0.0;
+    let mut st: fmi2FMUstate = std::ptr::null_mut();
+    let mut n = 0usize;
+    // SAFETY: every array argument is valid for its length; `c` is only looked up.
+    unsafe {
+        let got = [
+            ffi::setup_experiment::<Mock>(c, 0.0, 0, 0.0),
+            ffi::simple::<Mock>(c, Function::EnterInitializationMode),
+            ffi::simple::<Mock>(c, Function::ExitInitializationMode),
+            ffi::simple::<Mock>(c, Function::Terminate),
+            ffi::simple::<Mock>(c, Function::Reset),
+            ffi::do_step::<Mock>(c, 0.0, 0.1),
+            ffi::get_real::<Mock>(c, &vr, 1, &mut x),
+            ffi::set_real::<Mock>(c, &vr, 1, &x),
+            ffi::get_state::<Mock>(c, &mut st),
+            ffi::set_state::<Mock>(c, st),
+            ffi::free_state::<Mock>(c, &mut st),
+            ffi::serialized_size::<Mock>(c, st, &mut n),
+            ffi::set_debug_logging::<Mock>(c, 1, 0, std::ptr::null()),
+            fmi2_real_status_of(c, &mut x),
+        ];
+        assert!(got.iter().all(|&s| s == want), "{got:?}, want {want}");
+    }
+    assert!(st.is_null(), "no FMU state handed out for a dead instance");
+}
+
+/// fmi2GetRealStatus on any handle, through the generic status path.
+unsafe fn fmi2_real_status_of(c: fmi2Component, t: &mut f64) -> fmi2Status {
+    // SAFETY: `t` is writable.
+    unsafe {
+        ffi::status::<Mock>(
+            c,
+            Function::GetRealStatus,
+            fmi2StatusKind_fmi2LastSuccessfulTime,
+            |_| {
+                *t = 0.0;
+                Some(())
+            },
+        )
+    }
+}
+
+#[test]
+fn free_instance_twice_is_refused_without_touching_memory() {
+    // FMI++ 2.1 frees an instance twice on teardown: the second call must leave the (freed)
+    // memory alone, and every later call on the pointer answers fmi2Error.
+    let f = Fmu::new();
+    f.init();
+    ffi::free_instance::<Mock>(f.c);
+    let logged = f.messages().len();
+    ffi::free_instance::<Mock>(f.c);
+    every_function_answers(f.c, ERROR);
+    // No logger is known for a freed instance (its environment may be gone): not called.
+    assert_eq!(f.messages().len(), logged);
+    assert!(ffi::with_instance::<Mock, _>(f.c, |_| ()).is_none());
+    // `f`'s Drop frees it a third time.
+}
+
+#[test]
+fn terminate_after_terminate_is_refused_naming_the_function_once() {
+    // PyFMI 2.5 calls fmi2Terminate twice.
+    let f = Fmu::new();
+    f.init();
+    assert_eq!(f.step(0.0, 0.1), OK);
+    assert_eq!(unsafe { ffi::simple::<Mock>(f.c, Function::Terminate) }, OK);
+    assert_eq!(
+        unsafe { ffi::simple::<Mock>(f.c, Function::Terminate) },
+        ERROR
+    );
+    let m = f.messages();
+    let last = m.last().expect("the refusal is logged");
+    assert_eq!(
+        last, "fmi2Terminate: illegal call sequence: not allowed in state Terminated",
+        "{m:?}"
+    );
+    // Still a live instance: fmi2Reset recovers it.
+    assert_eq!(unsafe { ffi::simple::<Mock>(f.c, Function::Reset) }, OK);
+}
+
+#[test]
+fn pointers_never_returned_by_instantiate_are_refused() {
+    let f = Fmu::new();
+    let s = f.get_state();
+    // What the old check read: memory starting with the component magic number.
+    let fake = [0x4757_494e_5354_0001_u64; 64];
+    let boxed = Box::new(0u8);
+    let candidates: [fmi2Component; 6] = [
+        fake.as_ptr() as fmi2Component,
+        &*boxed as *const u8 as fmi2Component,
+        // An FMU state is not an instance, nor an instance plus an offset.
+        s,
+        (f.c as usize + 8) as fmi2Component,
+        0x1000 as fmi2Component,
+        usize::MAX as fmi2Component,
+    ];
+    for c in candidates {
+        every_function_answers(c, ERROR);
+        ffi::free_instance::<Mock>(c);
+    }
+    // And an instance is not an FMU state; the live instance is untouched by all the above.
+    assert_eq!(unsafe { ffi::set_state::<Mock>(f.c, f.c) }, ERROR);
+    assert!(f
+        .messages()
+        .iter()
+        .any(|m| m.contains("not a live FMU state")));
+    assert_eq!(unsafe { ffi::simple::<Mock>(f.c, Function::Reset) }, OK);
+    f.free_state(s);
+}
+
+#[test]
+fn freed_fmu_state_is_refused() {
+    let f = Fmu::new();
+    f.init();
+    let s = f.get_state();
+    let mut copy = s;
+    f.free_state(s);
+    for (what, got) in [
+        ("set", unsafe { ffi::set_state::<Mock>(f.c, s) }),
+        ("free again", unsafe {
+            ffi::free_state::<Mock>(f.c, &mut copy)
+        }),
+    ] {
+        assert_eq!(got, ERROR, "{what}");
+        assert!(f
+            .messages()
+            .last()
+            .unwrap()
+            .contains("not a live FMU state"));
+        assert_eq!(unsafe { ffi::simple::<Mock>(f.c, Function::Reset) }, OK);
+    }
+    assert_eq!(copy, s, "a refused free leaves the master's pointer alone");
+}
+
+/// An instance handle handed to other threads (the test breaks FMI 2.0 section 2.1.5 on
+/// purpose: the FMU must survive it).
+#[derive(Clone, Copy)]
+struct Shared(fmi2Component);
+// SAFETY: the handle is only looked up by the exports, which synchronize.
+unsafe impl Send for Shared {}
+
+#[test]
+fn free_instance_racing_calls_from_other_threads_never_crashes() {
+    for _ in 0..20 {
+        let f = Fmu::new();
+        f.init();
+        let h = Shared(f.c);
+        let workers: Vec<_> = (0..4)
+            .map(|_| {
+                std::thread::spawn(move || {
+                    let h = h;
+                    let (mut ok, mut err) = (0, 0);
+                    let vr = mock::VR_X as u32;
+                    let mut x = 0.0;
+                    for _ in 0..2000 {
+                        // SAFETY: valid arrays; the handle is only looked up.
+                        let s = unsafe { ffi::get_real::<Mock>(h.0, &vr, 1, &mut x) };
+                        match s {
+                            OK => ok += 1,
+                            ERROR => err += 1,
+                            other => panic!("status {other}"),
+                        }
+                    }
+                    (ok, err)
+                })
+            })
+            .collect();
+        std::thread::yield_now();
+        ffi::free_instance::<Mock>(f.c);
+        let mut total = (0, 0);
+        for w in workers {
+            let (ok, err) = w.join().unwrap();
+            total = (total.0 + ok, total.1 + err);
+        }
+        assert_eq!(total.0 + total.1, 8000);
+        every_function_answers(f.c, ERROR);
+    }
+}
+
+#[test]
+fn instances_instantiated_and_freed_on_many_threads_stay_apart() {
+    // The registry under contention: each thread frees its instances twice and checks that
+    // they are gone while the other threads' instances live on.
+    let threads: Vec<_> = (0..4)
+        .map(|k| {
+            std::thread::spawn(move || {
+                for _ in 0..25 {
+                    let f = Fmu::new();
+                    assert_eq!(f.set(mock::VR_K, 1.0 + k as f64), OK);
+                    f.init();
+                    assert_eq!(f.step(0.0, 0.01), OK);
+                    ffi::free_instance::<Mock>(f.c);
+                    every_function_answers(f.c, ERROR);
+                }
+            })
+        })
+        .collect();
+    for t in threads {
+        t.join().unwrap();
+    }
 }
