@@ -4,7 +4,10 @@
 //! - [`call_sequence_fuzz`]: random sequences over every FMI 2.0 Co-Simulation function, in
 //!   right and wrong states, with bad arguments, foreign and corrupted states, checked call by
 //!   call against a reference state machine written here from the standard's state table
-//!   (independently of `src/fmi2/machine.rs`), under a per-call watchdog. Long run:
+//!   (independently of `src/fmi2/machine.rs`), under a per-call watchdog; and calls on pointers
+//!   that are not live instances or states (freed ones, fmi2FreeInstance twice among them,
+//!   random addresses, pointers into other memory, another FMU's instances), which must answer
+//!   fmi2Error (fmi2FreeInstance: nothing) without a crash or a word to any live logger. Long run:
 //!   `FMI_FUZZ_SEQUENCES=100000 cargo test --release --test fmi_fuzz call_sequence_fuzz -- --nocapture`
 //!   (or `scripts/fuzz-fmi [N] [SEED]`).
 //! - [`threads_match_serial_runs_bit_for_bit`]: 8 threads stepping their own instances of two
@@ -498,6 +501,13 @@ struct Figures {
     by_status: [u64; 6],
     refused: u64,
     messages: u64,
+    /// Calls on instance pointers that are not live: freed ones (fmi2FreeInstance twice
+    /// among them) and pointers no fmi2Instantiate returned.
+    dead: u64,
+    /// Of those, second (or later) fmi2FreeInstance calls.
+    double_free: u64,
+    /// Calls on a live instance with an FMU state pointer that is freed or never handed out.
+    dead_states: u64,
 }
 
 /// Shared with the watchdog: the call counter and the current sequence's trace.
@@ -512,6 +522,10 @@ struct Fuzzer<'a> {
     insts: Vec<LiveInst>,
     states: Vec<LiveState>,
     blobs: Vec<Blob>,
+    /// Instances freed in this sequence (pointer, FMU), for calls after the free.
+    freed: Vec<(fmi2Component, usize)>,
+    /// FMU states freed in this sequence (pointer, FMU).
+    freed_states: Vec<(fmi2FMUstate, usize)>,
     fig: &'a mut Figures,
     progress: &'a Progress,
 }
@@ -648,6 +662,9 @@ impl Fuzzer<'_> {
             }
             return Ok(());
         }
+        // The allocator may hand a freed instance's address out again: then that pointer names
+        // the new instance (see the registry's doc in src/fmi2/exports.rs), no longer a dead one.
+        self.freed.retain(|&(p, _)| p != c);
         self.insts.push(LiveInst {
             c,
             fmu: k,
@@ -664,6 +681,185 @@ impl Fuzzer<'_> {
         // SAFETY: a live instance, freed once; its sink is dropped after the call.
         unsafe { (self.fmus[inst.fmu].api.FreeInstance)(inst.c) };
         self.fig.messages += inst.sink.messages.load(Ordering::Relaxed) as u64;
+        self.freed.push((inst.c, inst.fmu));
+    }
+
+    /// Register a state the FMU handed out. The allocator may hand a freed state's address out
+    /// again: then that pointer names the new state, no longer a dead one.
+    fn new_state(&mut self, p: fmi2FMUstate, fmu: usize, snap: Snap) {
+        self.freed_states.retain(|&(q, _)| q != p);
+        self.states.push(LiveState { p, fmu, snap });
+    }
+
+    /// A function called with a pointer that is not a live instance of the FMU called: a freed
+    /// instance (fmi2FreeInstance twice, or any function after it), a random address, or a
+    /// pointer into other memory (a buffer holding the old magic number, a sink, a live FMU
+    /// state, a live instance plus an offset, a live instance of the other FMU, whose library
+    /// is a separate copy). Every function answers fmi2Error and hands out nothing;
+    /// fmi2FreeInstance (void) leaves the pointer alone. No logger is called: none is known for
+    /// such a pointer, and no live instance may hear of it (nor change: the reference keeps
+    /// judging them afterwards).
+    fn dead_instance(&mut self) -> Result<(), String> {
+        let mut k = self.rng.below(2);
+        // What the magic-number check of old took for an instance.
+        let fake = [0x4757_494e_5354_0001_u64; 16];
+        let n = self.insts.len();
+        let (c, what): (fmi2Component, &str) = match self.rng.below(9) {
+            0..=3 if !self.freed.is_empty() => {
+                let (p, fmu) = self.rng.pick(&self.freed);
+                k = fmu;
+                (p, "freed instance")
+            }
+            0 | 1 => (
+                ((self.rng.next() & 0x7fff_ffff_fff8) | 8) as usize as fmi2Component,
+                "random address",
+            ),
+            2 => (
+                self.rng
+                    .pick(&[1usize, 8, 0x1000, usize::MAX, usize::MAX - 7])
+                    as fmi2Component,
+                "odd address",
+            ),
+            3 => (
+                fake.as_ptr() as fmi2Component,
+                "buffer holding the old magic number",
+            ),
+            4 if n > 0 => {
+                let sink: &Sink = &self.insts[self.rng.below(n)].sink;
+                (sink as *const Sink as fmi2Component, "a logger's sink")
+            }
+            5 if !self.states.is_empty() => {
+                let st = &self.states[self.rng.below(self.states.len())];
+                k = st.fmu;
+                (st.p, "a live FMU state")
+            }
+            6 if n > 0 => {
+                let x = &self.insts[self.rng.below(n)];
+                k = x.fmu;
+                (
+                    (x.c as usize).wrapping_add(8) as fmi2Component,
+                    "a live instance + 8",
+                )
+            }
+            7 if n > 0 => {
+                let x = &self.insts[self.rng.below(n)];
+                k = 1 - x.fmu;
+                (x.c, "a live instance of the other FMU")
+            }
+            _ => (fake[1..].as_ptr() as fmi2Component, "buffer + 8"),
+        };
+        if self.insts.iter().any(|x| x.fmu == k && x.c == c) {
+            // A live instance after all (a reused address): not this case.
+            return Ok(());
+        }
+        // A freed instance is mostly freed again: the double free some masters commit.
+        let which = if what == "freed instance" && self.rng.chance(0.5) {
+            0
+        } else {
+            self.rng.below(16)
+        };
+        self.note(format!("{what} {c:?} to fmu {k}, function {which}"));
+        let heard = |f: &Self| -> usize {
+            f.insts
+                .iter()
+                .map(|x| x.sink.messages.load(Ordering::Relaxed))
+                .sum()
+        };
+        let before = heard(self);
+        let api = &self.fmus[k].api;
+        let (vr, mut x, mut size, mut b) = (0u32, 0.0, 0usize, 0 as fmi2Boolean);
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: every argument but `c` is valid; `c` must be looked up, never dereferenced.
+        let s = unsafe {
+            match which {
+                0..=3 => {
+                    (api.FreeInstance)(c);
+                    None
+                }
+                4 => Some((api.Terminate)(c)),
+                5 => Some((api.DoStep)(c, 0.0, 1e-3, 0)),
+                6 => Some((api.GetReal)(c, &vr, 1, &mut x)),
+                7 => Some((api.SetReal)(c, &vr, 1, &x)),
+                8 => Some((api.Reset)(c)),
+                9 => Some((api.GetFMUstate)(c, &mut st)),
+                10 => Some((api.SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0)),
+                11 => Some((api.EnterInitializationMode)(c)),
+                12 => Some((api.ExitInitializationMode)(c)),
+                13 => Some((api.SetDebugLogging)(c, 1, 0, std::ptr::null())),
+                14 => Some((api.GetBooleanStatus)(
+                    c,
+                    fmi2StatusKind_fmi2Terminated,
+                    &mut b,
+                )),
+                _ => Some((api.SerializedFMUstateSize)(
+                    c,
+                    std::ptr::null_mut(),
+                    &mut size,
+                )),
+            }
+        };
+        self.fig.calls += 1;
+        self.fig.dead += 1;
+        if let Some(s) = s {
+            self.fig.by_status[s.min(5) as usize] += 1;
+            if s != ERROR {
+                return Err(format!(
+                    "function {which} on {what} answered {s}, not fmi2Error"
+                ));
+            }
+        } else if what == "freed instance" {
+            self.fig.double_free += 1;
+        }
+        if !st.is_null() {
+            return Err(format!("fmi2GetFMUstate on {what} handed out a state"));
+        }
+        if heard(self) != before {
+            return Err(format!("a call on {what} reached a live instance's logger"));
+        }
+        Ok(())
+    }
+
+    /// A state function on live instance `i` with an FMU state pointer that is not live: a
+    /// freed state (of either FMU), a buffer, or the instance pointer itself. Refused with
+    /// fmi2Error and a logged reason (the instance's logger is known), the master's pointer
+    /// left as it was.
+    fn dead_state(&mut self, i: usize) -> Result<(), String> {
+        let c = self.insts[i].c;
+        let e0 = self.errs(i);
+        let fake = [0x4757_5354_4154_0001_u64; 16];
+        let (p, what): (fmi2FMUstate, &str) = match self.rng.below(4) {
+            0 | 1 if !self.freed_states.is_empty() => {
+                (self.rng.pick(&self.freed_states).0, "freed")
+            }
+            0..=2 => (fake.as_ptr() as fmi2FMUstate, "buffer"),
+            _ => (c as fmi2FMUstate, "instance pointer"),
+        };
+        if self.states.iter().any(|st| st.p == p) {
+            return Ok(());
+        }
+        let (mut q, mut size) = (p, 0usize);
+        let which = self.rng.below(4);
+        self.note(format!("{what} FMU state {p:?}, function {which}"));
+        let api = self.api(i);
+        // SAFETY: `c` is live; `p` must be looked up, never dereferenced.
+        let (f, s) = unsafe {
+            match which {
+                0 => (F::SetState, (api.SetFMUstate)(c, p)),
+                1 => (F::FreeState, (api.FreeFMUstate)(c, &mut q)),
+                2 => (
+                    F::SerializedSize,
+                    (api.SerializedFMUstateSize)(c, p, &mut size),
+                ),
+                _ => (F::GetState, (api.GetFMUstate)(c, &mut q)),
+            }
+        };
+        self.fig.dead_states += 1;
+        if q != p {
+            return Err(format!(
+                "{f:?} on a {what} FMU state changed the master's pointer"
+            ));
+        }
+        self.judge(i, f, Expect::Status(ERROR), s, e0)
     }
 
     /// Any function with a NULL instance: refused with fmi2Error, no crash.
@@ -1119,7 +1315,7 @@ impl Fuzzer<'_> {
                     }
                     self.states[j].snap = snap;
                 }
-                None => self.states.push(LiveState { p, fmu: k, snap }),
+                None => self.new_state(p, k, snap),
             }
         }
         Ok(())
@@ -1182,7 +1378,8 @@ impl Fuzzer<'_> {
             if !p.is_null() {
                 return Err("fmi2FreeFMUstate left the pointer set".into());
             }
-            self.states.swap_remove(j);
+            let st = self.states.swap_remove(j);
+            self.freed_states.push((st.p, st.fmu));
         }
         Ok(())
     }
@@ -1298,7 +1495,7 @@ impl Fuzzer<'_> {
             e0,
         )?;
         if s == OK {
-            self.states.push(LiveState { p, fmu: k, snap });
+            self.new_state(p, k, snap);
         } else if !p.is_null() {
             return Err("a refused fmi2DeSerializeFMUstate handed out a state".into());
         }
@@ -1418,6 +1615,11 @@ impl Fuzzer<'_> {
                 self.free_instance(i);
             } else if r < 4 {
                 self.null_instance()?;
+            } else if r < 6 {
+                self.dead_instance()?;
+            } else if r < 7 {
+                let i = self.rng.below(self.insts.len());
+                self.dead_state(i)?;
             } else {
                 let i = self.rng.below(self.insts.len());
                 self.call(i)?;
@@ -1515,6 +1717,8 @@ fn fuzz(first: u64, n: u64, seed: u64, watchdog: Duration) -> Figures {
                     insts: Vec::new(),
                     states: Vec::new(),
                     blobs: Vec::new(),
+                    freed: Vec::new(),
+                    freed_states: Vec::new(),
                     fig: &mut fig,
                     progress: &progress,
                 };
@@ -1582,10 +1786,13 @@ fn call_sequence_fuzz() {
     let fig = fuzz(first, n, seed, Duration::from_secs(5));
     let secs = t0.elapsed().as_secs_f64();
     eprintln!(
-        "fmi fuzz: {} sequences, {} calls ({} refused as out of sequence), statuses ok/warning/discard/error/fatal {:?}, {} log messages, {:.1} s (seed {seed:#x})",
+        "fmi fuzz: {} sequences, {} calls ({} refused as out of sequence; {} on dead or foreign instance pointers, {} of them a second fmi2FreeInstance; {} with dead FMU state pointers), statuses ok/warning/discard/error/fatal {:?}, {} log messages, {:.1} s (seed {seed:#x})",
         fig.sequences,
         fig.calls,
         fig.refused,
+        fig.dead,
+        fig.double_free,
+        fig.dead_states,
         &fig.by_status[..5],
         fig.messages,
         secs
@@ -1597,6 +1804,10 @@ fn call_sequence_fuzz() {
         assert!(fig.by_status[OK as usize] > fig.calls / 5, "{fig:?}");
         assert!(
             fig.refused > 0 && fig.by_status[DISCARD as usize] > 0,
+            "{fig:?}"
+        );
+        assert!(
+            fig.double_free > 0 && fig.dead > fig.double_free && fig.dead_states > 0,
             "{fig:?}"
         );
     }

@@ -137,11 +137,16 @@ mod registry {
     pub fn remove<T: Any + Send + Sync>(kind: Kind, h: *mut c_void) -> Option<Arc<T>> {
         with(kind, |m| {
             let k = h as usize;
-            if m.get(&k)?.is::<T>() {
-                m.remove(&k)
-            } else {
-                None
+            if !m.get(&k)?.is::<T>() {
+                return None;
             }
+            let x = m.remove(&k);
+            if m.is_empty() {
+                // An emptied BTreeMap keeps its root node: free it, so that a master unloading
+                // the library (dlclose) with no instance live loses no memory.
+                *m = BTreeMap::new();
+            }
+            x
         })?
         .downcast()
         .ok()
