@@ -673,7 +673,7 @@ pub(crate) mod ffi {
         s: fmi2FMUstate,
         size: *mut usize,
     ) -> fmi2Status {
-        // SAFETY: per `call`'s and `state_ref`'s contracts; `size` is NULL or writable.
+        // SAFETY: per `call`'s contract; `size` is NULL or writable.
         unsafe {
             call::<M>(c, Function::SerializedFmuStateSize, |inst| {
                 let bytes = inst.serialize_state(&saved(inst, s)?)?;
@@ -691,7 +691,7 @@ pub(crate) mod ffi {
         buf: *mut c_char,
         size: usize,
     ) -> fmi2Status {
-        // SAFETY: per `call`'s and `state_ref`'s contracts; `buf` holds `size` writable bytes.
+        // SAFETY: per `call`'s contract; `buf` holds `size` writable bytes.
         unsafe {
             call::<M>(c, Function::SerializeFmuState, |inst| {
                 let bytes = inst.serialize_state(&saved(inst, s)?)?;
