@@ -79,12 +79,14 @@ enum Cmd {
         /// A CSV list of cases instead: a header of paths (and optionally `seed`), one row each.
         #[arg(long)]
         cases: Option<PathBuf>,
-        /// Seeds per grid point: every roughness with a `seed` key gets base_seed + k.
+        /// Seeds per grid point: every roughness with a `seed` key gets base_seed + k (alone, a
+        /// Monte Carlo run of the model as it is). At most 1e6 cases (points x seeds) per sweep.
         #[arg(long)]
         seeds: Option<usize>,
         #[arg(long, default_value_t = 1)]
         base_seed: u64,
-        /// `max_abs(<channel>)`, `max(...)`, `min(...)`, `rms(...)`, `mean(...)`, `final(...)`.
+        /// `max_abs(<channel>)`, `max(...)`, `min(...)`, `rms(...)`, `mean(...)`, `final(...)`,
+        /// `aw(...)` (ISO 2631-1 weighted rms, m/s2), `wz(...)` (Sperling's ride index).
         #[arg(long = "metric", required = true)]
         metrics: Vec<String>,
         /// `<metric>=<value>`: a limit line on that metric's plot, counted in the summary.
@@ -108,6 +110,10 @@ enum Cmd {
         /// Run nothing: print the cases as a `--cases` list (row k is case k) and exit.
         #[arg(long)]
         print_cases: bool,
+        /// Run nothing: print the fingerprint the journal is keyed by (model, data files,
+        /// cases, metrics, version) and exit.
+        #[arg(long)]
+        print_fingerprint: bool,
     },
     /// Validate a model file without running it.
     Check { model: PathBuf },
@@ -281,6 +287,7 @@ fn run(cli: Cli) -> Result<()> {
             jobs,
             quiet,
             print_cases,
+            print_fingerprint,
         } => {
             // The sweep's own files never replace what it reads.
             for f in ["cases.csv", "summary.txt", "journal.jsonl"] {
@@ -304,6 +311,10 @@ fn run(cli: Cli) -> Result<()> {
                 out,
             };
             let spec = guideway::sweep::SweepSpec::from_args(&args)?;
+            if print_fingerprint {
+                println!("{}", spec.fingerprint()?);
+                return Ok(());
+            }
             if print_cases {
                 out!("{}", case_list(&spec)?);
                 return Ok(());

@@ -11,8 +11,12 @@ pub struct ParamSpec {
     pub values: Vec<f64>,
 }
 
-/// Largest number of values one range may expand to (a typo like `0:1e9:1` is refused).
-const MAX_VALUES: usize = 1_000_000;
+/// Largest number of cases one sweep may have (grid points x seeds, or list rows x 1), and so
+/// also of values one range may expand to (a typo like `0:1e9:1` is refused). Every case is
+/// held in memory (about 100 bytes each plus its values) and is a line of the journal and of
+/// cases.csv; a bigger study is split into several sweeps.
+pub const MAX_CASES: usize = 1_000_000;
+const MAX_VALUES: usize = MAX_CASES;
 
 impl ParamSpec {
     /// Parse `path=start:stop:step`, `path=v1,v2,...` or `path=v`. A range includes `stop` when
@@ -52,7 +56,10 @@ impl ParamSpec {
             }
             let n = ((b - a) / h + 1e-9).floor();
             if n >= MAX_VALUES as f64 {
-                return Err(usage(format!("{} values: more than {MAX_VALUES}", n + 1.0)));
+                return Err(usage(format!(
+                    "{:e} values: more than {MAX_VALUES:e}",
+                    n + 1.0
+                )));
             }
             (0..=n as usize).map(|i| a + i as f64 * h).collect()
         } else {
@@ -127,6 +134,19 @@ impl CaseSource {
         if cols.iter().any(String::is_empty) {
             return Err(bad(hl + 1, "empty column name".into()));
         }
+        // A repeated column would set one model value twice: the last would silently win.
+        for (j, c) in cols.iter().enumerate() {
+            if let Some(k) = cols[..j].iter().position(|x| x == c) {
+                return Err(bad(
+                    hl + 1,
+                    format!(
+                        "column \"{c}\" appears twice (columns {} and {})",
+                        k + 1,
+                        j + 1
+                    ),
+                ));
+            }
+        }
         let paths: Vec<String> = cols.iter().filter(|c| *c != "seed").cloned().collect();
         if paths.is_empty() {
             return Err(bad(hl + 1, "no parameter columns".into()));
@@ -172,60 +192,100 @@ impl CaseSource {
         })
     }
 
-    /// Every case, in id order. With `seeds`, each grid point is repeated `count` times with
-    /// seeds `base, base + 1, ...` (case id = point * count + k).
-    pub fn cases(&self, seeds: Option<Seeds>) -> Result<Vec<Case>> {
-        let points: Vec<(Vec<f64>, Option<u64>)> = match self {
-            CaseSource::Grid(params) => {
-                let total = params
-                    .iter()
-                    .try_fold(1usize, |n, p| n.checked_mul(p.values.len()));
-                let total = total.filter(|&n| n <= MAX_VALUES).ok_or_else(|| {
-                    Error::Usage(format!("the grid has more than {MAX_VALUES} points"))
-                })?;
-                (0..total)
-                    .map(|mut i| {
-                        let mut v = vec![0.0; params.len()];
-                        for (j, p) in params.iter().enumerate().rev() {
-                            v[j] = p.values[i % p.values.len()];
-                            i /= p.values.len();
-                        }
-                        (v, None)
-                    })
-                    .collect()
-            }
-            CaseSource::List { rows, seeds: s, .. } => {
-                if s.is_some() && seeds.is_some() {
-                    return Err(Error::Usage(
-                        "the case list has a seed column: --seeds cannot be used with it".into(),
-                    ));
-                }
-                rows.iter()
-                    .enumerate()
-                    .map(|(i, r)| (r.clone(), s.as_ref().map(|s| s[i])))
-                    .collect()
-            }
-        };
+    /// Number of grid points (rows of a list), computed without expanding anything; `None`
+    /// when it overflows `usize`.
+    pub fn points(&self) -> Option<usize> {
+        match self {
+            CaseSource::Grid(params) => params
+                .iter()
+                .try_fold(1usize, |n, p| n.checked_mul(p.values.len())),
+            CaseSource::List { rows, .. } => Some(rows.len()),
+        }
+    }
+
+    /// Number of cases (points x seeds per point), checked against [`MAX_CASES`] before
+    /// anything is allocated.
+    pub fn count(&self, seeds: Option<Seeds>) -> Result<usize> {
         let per = seeds.map_or(1, |s| s.count);
         if per == 0 {
             return Err(Error::Usage("--seeds must be >= 1".into()));
         }
-        let mut out = Vec::with_capacity(points.len() * per);
+        let points = self.points();
+        let total = points.and_then(|n| n.checked_mul(per));
+        match total {
+            Some(n) if n <= MAX_CASES => Ok(n),
+            _ => {
+                // Counts in full when short, else in {:e} form; "more than" when usize overflows.
+                let show = |n: Option<usize>| match n {
+                    Some(n) if n < 10_000 => n.to_string(),
+                    Some(n) => format!("{:e}", n as f64),
+                    None => format!("more than {:e}", usize::MAX as f64),
+                };
+                let (points, total) = (show(points), show(total));
+                let per = show(Some(per));
+                Err(Error::Usage(format!(
+                    "the sweep has {points} grid points x {per} seeds = {total} cases: more \
+                     than the limit of {MAX_CASES:e} cases per sweep (every case is held in \
+                     memory and in the journal); split it into several sweeps, each with its \
+                     own --out (e.g. sub-ranges of a --param, or --base-seed ranges)"
+                )))
+            }
+        }
+    }
+
+    /// Every case, in id order. With `seeds`, each grid point is repeated `count` times with
+    /// seeds `base, base + 1, ...` (case id = point * count + k).
+    pub fn cases(&self, seeds: Option<Seeds>) -> Result<Vec<Case>> {
+        if let (CaseSource::List { seeds: Some(_), .. }, Some(_)) = (self, seeds) {
+            return Err(Error::Usage(
+                "the case list has a seed column: --seeds cannot be used with it".into(),
+            ));
+        }
+        let paths = self.paths();
+        for (j, p) in paths.iter().enumerate() {
+            if paths[..j].contains(p) {
+                return Err(Error::Usage(format!(
+                    "parameter {p} is given twice: each model value can be swept once"
+                )));
+            }
+        }
+        // The bound first: nothing below allocates more than MAX_CASES cases.
+        let total = self.count(seeds)?;
+        let per = seeds.map_or(1, |s| s.count);
+        if let Some(s) = seeds {
+            if s.base.checked_add(per as u64 - 1).is_none() {
+                return Err(Error::Usage(format!(
+                    "--base-seed {} + --seeds {per}: the last seed overflows a 64-bit integer",
+                    s.base
+                )));
+            }
+        }
+        let points: Vec<(Vec<f64>, Option<u64>)> = match self {
+            CaseSource::Grid(params) => (0..total / per)
+                .map(|mut i| {
+                    let mut v = vec![0.0; params.len()];
+                    for (j, p) in params.iter().enumerate().rev() {
+                        v[j] = p.values[i % p.values.len()];
+                        i /= p.values.len();
+                    }
+                    (v, None)
+                })
+                .collect(),
+            CaseSource::List { rows, seeds: s, .. } => rows
+                .iter()
+                .enumerate()
+                .map(|(i, r)| (r.clone(), s.as_ref().map(|s| s[i])))
+                .collect(),
+        };
+        let mut out = Vec::with_capacity(total);
         for (p, (values, seed)) in points.into_iter().enumerate() {
             for k in 0..per {
-                let seed = match seeds {
-                    Some(s) => Some(
-                        s.base
-                            .checked_add(k as u64)
-                            .ok_or_else(|| Error::Usage("seed overflow".into()))?,
-                    ),
-                    None => seed,
-                };
                 out.push(Case {
                     id: out.len(),
                     point: p,
                     values: values.clone(),
-                    seed,
+                    // Cannot overflow: the last seed was checked above.
+                    seed: seeds.map(|s| s.base + k as u64).or(seed),
                 });
             }
         }

@@ -1,7 +1,7 @@
 //! Scalar metrics of a case's output channels: `max_abs(deck.midspan_acc)`, `rms(body.z.acc)`.
 //!
-//! One function per row of [`FUNCTIONS`]: adding one (ISO 2631 `aw`, Sperling's `wz`, once
-//! `crate::metrics` exists) is one line there.
+//! One function per row of [`FUNCTIONS`] (ISO 2631 `aw` and Sperling's `wz` among them, from
+//! `crate::metrics`): adding one is one line there.
 
 use crate::error::{Error, Result};
 

@@ -123,8 +123,10 @@ impl SweepSpec {
                     "give either --param ranges or a --cases list, not both".into(),
                 ))
             }
+            // Seeds alone are a Monte Carlo sweep: one grid point (no parameters), N seeds.
+            (None, true) if a.seeds.is_some() => CaseSource::Grid(Vec::new()),
             (None, true) => return Err(Error::Usage(
-                "nothing to sweep: give --param <path>=<start>:<stop>:<step> or --cases <list.csv>"
+                "nothing to sweep: give --param <path>=<start>:<stop>:<step>, --cases <list.csv> or --seeds <N>"
                     .into(),
             )),
             (Some(p), true) => {
@@ -205,15 +207,46 @@ impl SweepSpec {
         })
     }
 
-    /// A hash of everything that decides the results: model text, cases, seeds, metrics.
-    pub fn fingerprint(&self, cases: &[Case]) -> String {
+    /// A hash of everything a case's result depends on: the guideway version, the model text
+    /// and label (error messages name it), the contents of every data file the model
+    /// references, the parameter paths, every case's values and seed, and the metrics. The
+    /// journal is keyed by it; `guideway sweep --print-fingerprint` prints it (the Dask runner
+    /// uses that, so that both runners have one definition).
+    pub fn fingerprint(&self) -> Result<String> {
+        let cases = self.cases.cases(self.seeds)?;
+        let base = parse_model(self)?;
+        let sim = probe_simulation(self, &base, &metric_channels(self))?;
+        Ok(self.fingerprint_with(&cases, &sim.data_files()))
+    }
+
+    /// [`SweepSpec::fingerprint`] given the cases and the model's data files (relative to
+    /// `base_dir`). A file that cannot be read is hashed as such (its cases will fail, and
+    /// rerun once it is there).
+    fn fingerprint_with(&self, cases: &[Case], data_files: &[PathBuf]) -> String {
         use sha2::{Digest, Sha256};
         let mut h = Sha256::new();
-        h.update(b"guideway-sweep-1\0");
+        h.update(b"guideway-sweep-2\0");
         h.update(env!("CARGO_PKG_VERSION").as_bytes());
+        h.update([0]);
+        h.update(self.model_label.as_bytes());
         h.update([0]);
         h.update(self.model_text.as_bytes());
         h.update([0]);
+        for f in data_files {
+            h.update(f.to_string_lossy().as_bytes());
+            h.update([0]);
+            match std::fs::read(self.base_dir.join(f)) {
+                Ok(bytes) => {
+                    h.update((bytes.len() as u64).to_le_bytes());
+                    h.update(Sha256::digest(&bytes));
+                }
+                Err(e) => {
+                    h.update(u64::MAX.to_le_bytes());
+                    h.update(format!("{:?}", e.kind()).as_bytes());
+                }
+            }
+        }
+        h.update([1]);
         for p in self.cases.paths() {
             h.update(p.as_bytes());
             h.update([0]);
@@ -234,6 +267,40 @@ impl SweepSpec {
             .map(|b| format!("{b:02x}"))
             .collect()
     }
+}
+
+fn parse_model(spec: &SweepSpec) -> Result<Value> {
+    Ok(serde_json::from_str(&spec.model_text).map_err(|e| {
+        crate::ModelError::new(
+            &spec.model_label,
+            format!("line {}, column {}", e.line(), e.column()),
+            format!("not valid JSON: {e}"),
+        )
+    })?)
+}
+
+/// The metric channels, each once, in first-use order.
+fn metric_channels(spec: &SweepSpec) -> Vec<String> {
+    let mut channels: Vec<String> = Vec::new();
+    for m in &spec.metrics {
+        if !channels.contains(&m.channel) {
+            channels.push(m.channel.clone());
+        }
+    }
+    channels
+}
+
+/// The model as every case builds it, without the case's values: what fails here would fail
+/// every case.
+fn probe_simulation(spec: &SweepSpec, base: &Value, channels: &[String]) -> Result<Simulation> {
+    let probe = Case {
+        id: 0,
+        point: 0,
+        values: Vec::new(),
+        seed: None,
+    };
+    let v = case_model(base, &[], &probe, &[], channels).map_err(Error::Usage)?;
+    Simulation::from_json_str(&v.to_string(), &spec.base_dir, &spec.model_label)
 }
 
 /// The model value with the case's values and seed set, outputs cut to the metric channels.
@@ -343,13 +410,7 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
     let started = std::time::Instant::now();
     let cases = spec.cases.cases(spec.seeds)?;
     let paths = spec.cases.paths();
-    let base: Value = serde_json::from_str(&spec.model_text).map_err(|e| {
-        crate::ModelError::new(
-            &spec.model_label,
-            format!("line {}, column {}", e.line(), e.column()),
-            format!("not valid JSON: {e}"),
-        )
-    })?;
+    let base = parse_model(spec)?;
     let seed_paths = if spec.seeds.is_some() || cases.iter().any(|c| c.seed.is_some()) {
         let s = seed_paths(&base);
         if s.is_empty() {
@@ -362,23 +423,11 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
     } else {
         Vec::new()
     };
-    let mut channels: Vec<String> = Vec::new();
-    for m in &spec.metrics {
-        if !channels.contains(&m.channel) {
-            channels.push(m.channel.clone());
-        }
-    }
+    let channels = metric_channels(spec);
     // Fail fast on what would fail every case: a broken model, an unknown channel, a path that
     // is not a numeric model value.
+    let sim = probe_simulation(spec, &base, &channels)?;
     {
-        let probe = Case {
-            id: 0,
-            point: 0,
-            values: Vec::new(),
-            seed: None,
-        };
-        let v = case_model(&base, &[], &probe, &[], &channels).map_err(Error::Usage)?;
-        let sim = Simulation::from_json_str(&v.to_string(), &spec.base_dir, &spec.model_label)?;
         let typed = serde_json::to_value(sim.model()).unwrap_or(Value::Null);
         for p in &paths {
             if let Err(e) = crate::model::path::get_number(&base, p) {
@@ -393,7 +442,10 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
             format!("cannot create the output directory: {e}"),
         )
     })?;
-    let fingerprint = spec.fingerprint(&cases);
+    // Held until this function returns (dropped with the file): a second sweep into the same
+    // directory would run every case again and interleave its journal with this one's.
+    let _lock = lock_dir(&spec.out)?;
+    let fingerprint = spec.fingerprint_with(&cases, &sim.data_files());
     let (journal, done) =
         journal::Journal::open(&spec.out.join("journal.jsonl"), &fingerprint, cases.len())?;
     for (id, e) in &done {
@@ -495,6 +547,31 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
     let entries: Vec<&Entry> = all.values().collect();
     rep.files = report::write_all(spec, &cases, &entries, &rep)?;
     Ok(rep)
+}
+
+/// The lock file of an output directory; the Dask runner takes the same one.
+pub const LOCK_FILE: &str = "sweep.lock";
+
+/// Take the exclusive lock of the output directory `out`, or refuse: another sweep holds it.
+/// The OS releases it when the process ends, however it ends.
+fn lock_dir(out: &Path) -> Result<std::fs::File> {
+    let path = out.join(LOCK_FILE);
+    let f = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(|e| Error::io(&path, e))?;
+    match f.try_lock() {
+        Ok(()) => Ok(f),
+        Err(std::fs::TryLockError::WouldBlock) => Err(Error::Usage(format!(
+            "{}: another sweep is running into this directory (it holds {}): wait for it to \
+             finish, or give another --out",
+            out.display(),
+            path.display()
+        ))),
+        Err(std::fs::TryLockError::Error(e)) => Err(Error::io(&path, format!("cannot lock: {e}"))),
+    }
 }
 
 fn progress_bar(show: bool, total: u64, done: u64) -> indicatif::ProgressBar {

@@ -66,7 +66,7 @@ pub fn write_plots(spec: &SweepSpec, cases: &[Case], entries: &[&Entry]) -> Resu
         .plot
         .x_label
         .clone()
-        .unwrap_or_else(|| paths[0].clone());
+        .unwrap_or_else(|| paths.first().cloned().unwrap_or_default());
     let multi_seed = spec.seeds.is_some_and(|s| s.count > 1);
     for (k, m) in spec.metrics.iter().enumerate() {
         // Group by the values of the other parameters; within a group, by x.
@@ -76,11 +76,13 @@ pub fn write_plots(spec: &SweepSpec, cases: &[Case], entries: &[&Entry]) -> Resu
             let Some(y) = e.metrics.get(k).copied().flatten() else {
                 continue;
             };
-            let x = e.params[0] * scale;
-            let key: Vec<u64> = e.params[1..].iter().map(|v| v.to_bits()).collect();
+            // Seeds alone (no parameter): one point at x = 0, the histograms tell the story.
+            let x = e.params.first().map_or(0.0, |p| p * scale);
+            let others = e.params.get(1..).unwrap_or_default();
+            let key: Vec<u64> = others.iter().map(|v| v.to_bits()).collect();
             let g = groups
                 .entry(key)
-                .or_insert_with(|| (e.params[1..].to_vec(), BTreeMap::new()));
+                .or_insert_with(|| (others.to_vec(), BTreeMap::new()));
             g.1.entry(ordered(x)).or_default().push(y);
             let slot = env.entry(ordered(x)).or_insert(f64::NEG_INFINITY);
             *slot = slot.max(y);
@@ -89,7 +91,9 @@ pub fn write_plots(spec: &SweepSpec, cases: &[Case], entries: &[&Entry]) -> Resu
         let several = groups.len() > 1 || multi_seed;
         if groups.len() <= MAX_SERIES {
             for (i, (_, (others, byx))) in groups.iter().enumerate() {
-                let mut label: Vec<String> = paths[1..]
+                let mut label: Vec<String> = paths
+                    .get(1..)
+                    .unwrap_or_default()
                     .iter()
                     .zip(others)
                     .map(|(p, v)| format!("{} = {v}", short(p)))
