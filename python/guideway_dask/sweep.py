@@ -231,36 +231,61 @@ class _Journal:
     """OUT/dask-journal.jsonl: one line per finished case (its row), flushed as it arrives, so
     that a rerun of the same sweep into the same directory runs only the missing cases.
 
-    Its first line holds a fingerprint of the binary, the model text and the case list; a
-    journal of another sweep is refused."""
+    Its first line holds the sweep's fingerprint, as ``guideway sweep --print-fingerprint``
+    gives it (the model, the contents of its data files, the cases, the metrics: the Rust
+    journal's key), and a hash of the binary; a journal of another sweep is refused, and so is
+    a line that is not a journal entry (with its line number, as the Rust journal does)."""
 
-    def __init__(self, path: Path, fingerprint: str, total: int):
+    def __init__(self, path: Path, fingerprint: str, binary_hash: str, total: int):
         self.path = path
         self.done: Dict[int, CaseResult] = {}
         if path.exists():
-            lines = path.read_text().split("\n")
+            try:
+                lines = path.read_text().split("\n")
+            except (OSError, UnicodeDecodeError) as e:
+                raise SweepError(f"{path}: cannot read the journal: {e}") from None
             # A last line cut short by an interruption has no "\n" after it: dropped.
             complete, tail = lines[:-1], lines[-1]
             if complete:
-                head = json.loads(complete[0])
-                if head.get("fingerprint") != fingerprint or head.get("cases") != total:
+                head = self._parse(complete[0], 1, "not a guideway_dask journal")
+                if (head.get("guideway_dask_journal") != 2 or head.get("fingerprint") != fingerprint
+                        or head.get("binary") != binary_hash or head.get("cases") != total):
                     raise SweepError(
-                        f"{path} belongs to a different sweep: use another --out directory, "
+                        f"{path} belongs to a different sweep (the model, its data files, the "
+                        "cases, the metrics or the binary changed): use another --out directory, "
                         "or delete the journal to start afresh"
                     )
-                for line in complete[1:]:
-                    if line.strip():
-                        e = json.loads(line)
-                        r = CaseResult(e["case"], e["header"], e["row"], e["seconds"], e["worker"])
-                        self.done.setdefault(r.case, r)
+                for n, line in enumerate(complete[1:], start=2):
+                    if not line.strip():
+                        continue
+                    e = self._parse(line, n, "broken journal entry")
+                    try:
+                        r = CaseResult(int(e["case"]), str(e["header"]), str(e["row"]),
+                                       float(e["seconds"]), str(e["worker"]))
+                    except (KeyError, TypeError, ValueError) as err:
+                        raise SweepError(f"{path}: line {n}: broken journal entry: "
+                                         f"{type(err).__name__}: {err}") from None
+                    if not 0 <= r.case < total:
+                        raise SweepError(f"{path}: line {n}: case {r.case} is outside this "
+                                         f"sweep's {total} cases")
+                    self.done.setdefault(r.case, r)
             if tail or not complete:
                 keep = "".join(x + "\n" for x in complete)
                 _write_atomic(path, keep)
         self.file = open(path, "a")
         if path.stat().st_size == 0:
-            self.file.write(json.dumps({"guideway_dask_journal": 1, "fingerprint": fingerprint,
-                                        "cases": total}) + "\n")
+            self.file.write(json.dumps({"guideway_dask_journal": 2, "fingerprint": fingerprint,
+                                        "binary": binary_hash, "cases": total}) + "\n")
             self.file.flush()
+
+    def _parse(self, line: str, n: int, what: str) -> dict:
+        try:
+            v = json.loads(line)
+        except json.JSONDecodeError as e:
+            raise SweepError(f"{self.path}: line {n}: {what} ({e})") from None
+        if not isinstance(v, dict):
+            raise SweepError(f"{self.path}: line {n}: {what} (not a JSON object)")
+        return v
 
     def append(self, r: CaseResult) -> None:
         self.file.write(json.dumps(dataclasses.asdict(r)) + "\n")
@@ -271,18 +296,50 @@ class _Journal:
         self.file.close()
 
 
-def _fingerprint(binary: str, args: SweepArgs, cwd: str, list_header: str,
-                 rows: Sequence[str]) -> str:
-    h = hashlib.sha256(b"guideway-dask-1\0")
-    h.update(Path(binary).read_bytes())
-    model = Path(cwd, args.model)
-    h.update(model.read_bytes() if model.is_file() else args.model.encode())
-    for m in args.metrics:
-        h.update(m.encode() + b"\0")
-    h.update(list_header.encode() + b"\0")
-    for r in rows:
-        h.update(r.encode() + b"\n")
-    return h.hexdigest()[:32]
+def sweep_fingerprint(binary: str, args: SweepArgs, cwd: str) -> str:
+    """The sweep's fingerprint as the binary computes it (``--print-fingerprint``): one
+    definition for the local and the Dask runner, covering the data files' contents."""
+    cmd = [binary, "sweep", *args.case_args(), "--print-fingerprint"]
+    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    if p.returncode != 0:
+        msg = p.stderr.strip() or f"exit status {p.returncode}"
+        if "--print-fingerprint" in p.stderr and "unexpected argument" in p.stderr:
+            msg += " (this guideway binary predates `sweep --print-fingerprint`: rebuild it)"
+        raise SweepError(msg)
+    fp = p.stdout.strip()
+    if len(fp) != 32 or any(c not in "0123456789abcdef" for c in fp):
+        raise SweepError(f"`guideway sweep --print-fingerprint` printed {p.stdout!r}")
+    return fp
+
+
+def _binary_hash(binary: str) -> str:
+    return hashlib.sha256(Path(binary).read_bytes()).hexdigest()[:32]
+
+
+#: The lock file of an output directory: the one `guideway sweep` takes (src/sweep/mod.rs).
+LOCK_FILE = "sweep.lock"
+
+
+class _DirLock:
+    """An exclusive flock on OUT/sweep.lock, held while the sweep runs: a second sweep (Dask
+    or local) into the same directory is refused instead of running every case again."""
+
+    def __init__(self, out: Path):
+        import fcntl
+
+        self.path = out / LOCK_FILE
+        self.file = open(self.path, "a")
+        try:
+            fcntl.flock(self.file.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            self.file.close()
+            raise SweepError(
+                f"{out}: another sweep is running into this directory (it holds {self.path}): "
+                "wait for it to finish, or give another --out"
+            ) from None
+
+    def close(self) -> None:
+        self.file.close()  # closing releases the lock
 
 
 def upload_package(client) -> None:
@@ -328,55 +385,60 @@ def run_sweep(
     total = len(rows)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    fp = _fingerprint(binary, args, cwd, list_header, rows)
-    journal = _Journal(out / "dask-journal.jsonl", fp, total)
-    results: List[CaseResult] = list(journal.done.values())
-    resumed = len(results)
-    tasks = [
-        CaseTask(k, list_header, rows[k], binary, cwd, args.model, tuple(args.metrics))
-        for k in range(total)
-        if k not in journal.done
-    ]
-    seen = set(journal.done)
+    fp = sweep_fingerprint(binary, args, cwd)
+    # Held to the end (summary included); closing the file releases it.
+    lock = _DirLock(out)
     try:
-        if tasks:
-            keys = [f"guideway-case-{fp}-{t.case}" for t in tasks]
-            futures = client.map(_remote_case, [dataclasses.astuple(t) for t in tasks], key=keys, retries=retries, pure=False)
-            try:
-                for fut, t in as_completed(futures, with_results=True):
-                    r = CaseResult(*t)
-                    results.append(r)
-                    if r.case not in seen:
-                        seen.add(r.case)
-                        journal.append(r)
-                    if progress:
-                        progress(len(seen), total)
-            except BaseException:
-                client.cancel(futures)
-                raise
+        journal = _Journal(out / "dask-journal.jsonl", fp, _binary_hash(binary), total)
+        results: List[CaseResult] = list(journal.done.values())
+        resumed = len(results)
+        tasks = [
+            CaseTask(k, list_header, rows[k], binary, cwd, args.model, tuple(args.metrics))
+            for k in range(total)
+            if k not in journal.done
+        ]
+        seen = set(journal.done)
+        try:
+            if tasks:
+                keys = [f"guideway-case-{fp}-{t.case}" for t in tasks]
+                futures = client.map(_remote_case, [dataclasses.astuple(t) for t in tasks], key=keys, retries=retries, pure=False)
+                try:
+                    for fut, t in as_completed(futures, with_results=True):
+                        r = CaseResult(*t)
+                        results.append(r)
+                        if r.case not in seen:
+                            seen.add(r.case)
+                            journal.append(r)
+                        if progress:
+                            progress(len(seen), total)
+                except BaseException:
+                    client.cancel(futures)
+                    raise
+            header = next((r.header for r in results), "")
+            text = assemble(header, total, results)
+            _write_atomic(out / "cases.csv", text)
+        finally:
+            journal.close()
+        wall = time.perf_counter() - started
+        ran = total - resumed
+        # An ok row ends in status "ok" and an empty (quoted) error cell.
+        ok = sum(1 for r in {r.case: r.row for r in results}.values() if r.endswith(',ok,""'))
+        workers = len(client.scheduler_info().get("workers", {}))
+        res = SweepResult(
+            total=total,
+            ran=ran,
+            resumed=resumed,
+            ok=ok,
+            failed=total - ok,
+            wall_seconds=wall,
+            cases_per_second=ran / wall if wall > 0 else 0.0,
+            workers=workers,
+            files=[out / "cases.csv", out / "summary.txt"],
+        )
+        _write_atomic(out / "summary.txt", _summary(args, res))
+        return res
     finally:
-        journal.close()
-    header = next((r.header for r in results), "")
-    text = assemble(header, total, results)
-    _write_atomic(out / "cases.csv", text)
-    wall = time.perf_counter() - started
-    ran = total - resumed
-    # An ok row ends in status "ok" and an empty (quoted) error cell.
-    ok = sum(1 for r in {r.case: r.row for r in results}.values() if r.endswith(',ok,""'))
-    workers = len(client.scheduler_info().get("workers", {}))
-    res = SweepResult(
-        total=total,
-        ran=ran,
-        resumed=resumed,
-        ok=ok,
-        failed=total - ok,
-        wall_seconds=wall,
-        cases_per_second=ran / wall if wall > 0 else 0.0,
-        workers=workers,
-        files=[out / "cases.csv", out / "summary.txt"],
-    )
-    _write_atomic(out / "summary.txt", _summary(args, res))
-    return res
+        lock.close()
 
 
 def _summary(args: SweepArgs, r: SweepResult) -> str:

@@ -109,6 +109,81 @@ def test_assemble_deduplicates_by_case_id():
         assemble(h, 2, r + [CaseResult(0, h, '0,1.0,,2.5,ok,""', 0.1, "v")])
 
 
+def loaded_bridge(tmp_path: Path, load: str) -> str:
+    """The bridge with a modal force read from load.csv: a model with a data file."""
+    (tmp_path / "load.csv").write_text(load)
+    m = bridge_model()
+    m["forces"] = [{"node": "deck", "direction": "q1",
+                    "history": {"type": "table", "file": "load.csv"}}]
+    return write_model(tmp_path, "loaded.json", m)
+
+
+def journal_head(path: Path) -> dict:
+    return json.loads(path.read_text().split("\n", 1)[0])
+
+
+def test_journal_is_the_binarys_fingerprint_and_covers_data_files(guideway_bin, cluster,
+                                                                  tmp_path):
+    """The Dask journal is keyed by `guideway sweep --print-fingerprint`, the very key of the
+    local journal; after the data file changed (model text unchanged) a rerun is refused
+    instead of reusing the old rows."""
+    m = loaded_bridge(tmp_path, "t,f\n0,0\n1,1e4\n")
+    args = [m, "--param", "options.speed=20,25", *METRICS]
+    local = run_local_sweep(guideway_bin, tmp_path, args, "local")
+    p = run_dask_sweep(tmp_path, args, "dask", ["--scheduler", cluster.address], guideway_bin)
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "dask" / "cases.csv").read_text() == local
+    rust_fp = journal_head(tmp_path / "local" / "journal.jsonl")["fingerprint"]
+    assert journal_head(tmp_path / "dask" / "dask-journal.jsonl")["fingerprint"] == rust_fp
+    (tmp_path / "load.csv").write_text("t,f\n0,0\n1,2e4\n")
+    p = run_dask_sweep(tmp_path, args, "dask", ["--scheduler", cluster.address], guideway_bin)
+    assert p.returncode == 1
+    assert "belongs to a different sweep" in p.stderr and "Traceback" not in p.stderr, p.stderr
+    assert (tmp_path / "dask" / "cases.csv").read_text() == local
+
+
+def test_a_garbage_journal_line_is_a_clear_error(guideway_bin, cluster, tmp_path):
+    """A line that is not a journal entry: an error naming the file and the line, as the Rust
+    journal gives, not a JSONDecodeError traceback."""
+    m = write_model(tmp_path, "bridge.json", bridge_model())
+    args = [m, "--param", "options.speed=20,25", *METRICS]
+    p = run_dask_sweep(tmp_path, args, "dask", ["--scheduler", cluster.address], guideway_bin)
+    assert p.returncode == 0, p.stderr
+    journal = tmp_path / "dask" / "dask-journal.jsonl"
+    good = journal.read_text()
+    assert len(good.splitlines()) == 3
+    for text, line in [(good + "garbage\n", 4), (good.replace("{", "[", 1), 1),
+                       (good + '{"case": 0}\n', 4), (good + "[1, 2]\n", 4)]:
+        journal.write_text(text)
+        p = run_dask_sweep(tmp_path, args, "dask", ["--scheduler", cluster.address],
+                           guideway_bin)
+        assert p.returncode == 1, p.stderr
+        assert f"dask-journal.jsonl: line {line}: " in p.stderr, p.stderr
+        assert "Traceback" not in p.stderr, p.stderr
+
+
+def test_a_second_sweep_into_a_busy_folder_is_refused(guideway_bin, cluster, tmp_path):
+    """OUT/sweep.lock, the lock `guideway sweep` takes, held here: the Dask sweep is refused
+    with a clear message and runs nothing; the local sweep is refused the same way."""
+    import fcntl
+
+    m = write_model(tmp_path, "bridge.json", bridge_model())
+    args = [m, "--param", "options.speed=20,25", *METRICS]
+    (tmp_path / "dask").mkdir()
+    with open(tmp_path / "dask" / "sweep.lock", "a") as f:
+        fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        p = run_dask_sweep(tmp_path, args, "dask", ["--scheduler", cluster.address],
+                           guideway_bin)
+        assert p.returncode == 1
+        assert "another sweep is running into this directory" in p.stderr, p.stderr
+        assert not (tmp_path / "dask" / "dask-journal.jsonl").exists()
+        r = subprocess.run([guideway_bin, "sweep", *args, "--out", "dask", "--quiet"],
+                           cwd=tmp_path, capture_output=True, text=True)
+        assert r.returncode == 1 and "another sweep is running" in r.stderr, r.stderr
+    p = run_dask_sweep(tmp_path, args, "dask", ["--scheduler", cluster.address], guideway_bin)
+    assert p.returncode == 0, p.stderr
+
+
 def test_worker_killed_mid_sweep_loses_and_duplicates_nothing(guideway_bin, cluster, tmp_path):
     """12 cases of a few hundred ms each on two workers; once some cases are done, the worker
     process (not its nanny) that is running one is SIGKILLed. Dask reschedules its tasks: every

@@ -182,8 +182,64 @@ pub struct SspReport {
     pub parameters: usize,
 }
 
+/// Whether `name` may name a component: an ASCII letter or '_', then letters, digits, '_' or
+/// '-'. The name is the `source` entry `resources/NAME.fmu` (a URI reference and a zip path) and
+/// an XML attribute: a control character, a space or '%' would not survive all three alike.
+/// A local rule until the model's shared name rule (src/model/validate.rs) lands.
+fn component_name_ok(name: &str) -> bool {
+    let mut c = name.chars();
+    c.next()
+        .is_some_and(|f| f.is_ascii_alphabetic() || f == '_')
+        && c.all(|x| x.is_ascii_alphanumeric() || x == '_' || x == '-')
+}
+
+/// What can be refused before any FMU is read: component names, non-finite numbers.
+fn check_system(system: &SspSystem) -> Result<()> {
+    let mut names = std::collections::BTreeSet::new();
+    for c in &system.components {
+        if !component_name_ok(&c.name) {
+            return Err(Error::Usage(format!(
+                "component name {:?} ({}): use an ASCII letter or '_', then letters, digits, '_' or '-'",
+                c.name,
+                c.fmu.display()
+            )));
+        }
+        if !names.insert(&c.name) {
+            return Err(Error::Usage(format!(
+                "component name \"{}\" is given twice",
+                c.name
+            )));
+        }
+    }
+    for p in &system.parameters {
+        if !p.value.is_finite() {
+            return Err(Error::Usage(format!(
+                "{}.{} = {}: a parameter value must be finite",
+                p.component, p.variable, p.value
+            )));
+        }
+    }
+    if let Some((start, stop)) = system.experiment {
+        if !start.is_finite() || stop.is_some_and(|t| !t.is_finite() || t <= start) {
+            return Err(Error::Usage(format!(
+                "stop time {}: must be finite and after the start time {start}",
+                stop.map_or("none".to_string(), |t| t.to_string())
+            )));
+        }
+    }
+    if let Some(h) = system.step_size {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Error::Usage(format!(
+                "step size {h}: must be finite and > 0"
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// The SystemStructure.ssd of `system`, given each component's variables (same order).
 pub fn system_structure(system: &SspSystem, vars: &[Vec<FmuVariable>]) -> Result<String> {
+    check_system(system)?;
     let find = |comp: &str| -> Result<usize> {
         system
             .components
@@ -303,6 +359,13 @@ pub fn system_structure(system: &SspSystem, vars: &[Vec<FmuVariable>]) -> Result
         e
     });
     let elements: Vec<Element> = elements.collect();
+    let mut sys = Element::new("ssd:System")
+        .attr("name", &system.name)
+        .child(Element::new("ssd:Elements").children(elements));
+    // The schema allows no empty ssd:Connections (one Connection at least): omit it.
+    if !connections.is_empty() {
+        sys = sys.child(Element::new("ssd:Connections").children(connections));
+    }
     let mut root = Element::new("ssd:SystemStructureDescription")
         .attr("xmlns:ssd", NS_SSD)
         .attr("xmlns:ssc", NS_SSC)
@@ -314,12 +377,7 @@ pub fn system_structure(system: &SspSystem, vars: &[Vec<FmuVariable>]) -> Result
             "generationTool",
             concat!("guideway ", env!("CARGO_PKG_VERSION")),
         )
-        .child(
-            Element::new("ssd:System")
-                .attr("name", &system.name)
-                .child(Element::new("ssd:Elements").children(elements))
-                .child(Element::new("ssd:Connections").children(connections)),
-        );
+        .child(sys);
     if system.experiment.is_some() || system.step_size.is_some() {
         let (start, stop) = system.experiment.unwrap_or((0.0, None));
         let mut e = Element::new("ssd:DefaultExperiment")
@@ -343,15 +401,7 @@ pub fn system_structure(system: &SspSystem, vars: &[Vec<FmuVariable>]) -> Result
 
 /// Write `system` as an SSP archive at `out` (written aside, then renamed into place).
 pub fn write_ssp(system: &SspSystem, out: &Path) -> Result<SspReport> {
-    let mut names = std::collections::BTreeSet::new();
-    for c in &system.components {
-        if c.name.is_empty() || c.name.contains(['.', '/', '\\']) || !names.insert(&c.name) {
-            return Err(Error::Usage(format!(
-                "component name \"{}\": must be non-empty, unique, without '.', '/' or '\\'",
-                c.name
-            )));
-        }
-    }
+    check_system(system)?;
     let vars = system
         .components
         .iter()
@@ -488,5 +538,64 @@ mod tests {
             parse_endpoint("A.body.z.vel").unwrap(),
             ("A".into(), "body.z.vel".into())
         );
+    }
+
+    #[test]
+    fn no_connections_means_no_connections_element() {
+        // The SSP 1.0 schema requires at least one ssd:Connection inside ssd:Connections.
+        let (mut s, v) = system();
+        s.connections.clear();
+        let ssd = system_structure(&s, &v).unwrap();
+        assert!(!ssd.contains("Connections"), "{ssd}");
+        let (s, v) = system();
+        assert_eq!(
+            system_structure(&s, &v)
+                .unwrap()
+                .matches("<ssd:Connections>")
+                .count(),
+            1
+        );
+    }
+
+    #[test]
+    fn refuses_names_that_are_not_the_archive_entry_and_non_finite_values() {
+        for bad in [
+            "a\u{1}b",
+            "",
+            "a b",
+            "a.b",
+            "a/b",
+            "1a",
+            "a%20",
+            "\u{e9}t\u{e9}",
+        ] {
+            let (mut s, v) = system();
+            s.components[0].name = bad.into();
+            s.connections[0].from_component = bad.into();
+            let e = system_structure(&s, &v).unwrap_err().to_string();
+            assert!(e.contains("component name"), "{bad:?}: {e}");
+        }
+        let (mut s, v) = system();
+        s.components[1].name = "A".into();
+        assert!(system_structure(&s, &v)
+            .unwrap_err()
+            .to_string()
+            .contains("given twice"));
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let (mut s, v) = system();
+            s.parameters[0].value = x;
+            let e = system_structure(&s, &v).unwrap_err().to_string();
+            assert!(e.contains("B.c_sky") && e.contains("must be finite"), "{e}");
+            let (mut s, v) = system();
+            s.experiment = Some((0.0, Some(x)));
+            assert!(system_structure(&s, &v).is_err());
+            let (mut s, v) = system();
+            s.step_size = Some(x);
+            assert!(system_structure(&s, &v).is_err());
+        }
+        let (mut s, v) = system();
+        s.components[0].name = "plant_2-b".into();
+        s.connections[0].from_component = "plant_2-b".into();
+        assert!(system_structure(&s, &v).is_ok());
     }
 }

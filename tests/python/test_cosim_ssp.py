@@ -95,3 +95,62 @@ def test_libcosim_runs_the_ssp(system):
           f"max |dv| {np.abs(v - ref).max():.1e} m/s (vs c_sky = 4000: {np.abs(v - other).max():.1e})")
     assert np.abs(v - ref).max() < 1e-12           # round-off
     assert np.abs(v - other).max() > 1e-4          # the binding changed the run
+
+
+SCHEMA = Path(__import__("fmpy").__file__).parent / "ssp" / "schema" / "SystemStructureDescription.xsd"
+
+
+def xmllint_validate(ssd: bytes, tmp: Path) -> subprocess.CompletedProcess:
+    """xmllint against the SSP 1.0 SystemStructureDescription schema fmpy ships (it imports
+    SystemStructureCommon and SystemStructureParameterValues from beside it)."""
+    f = tmp / "SystemStructure.ssd"
+    f.write_bytes(ssd)
+    return subprocess.run(["xmllint", "--noout", "--schema", str(SCHEMA), str(f)],
+                          capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("connect", [True, False])
+def test_ssd_is_valid_against_the_ssp_1_0_schema(system, tmp_path, connect):
+    """With and without connections: an empty ssd:Connections (written when no --connect was
+    given) is schema-invalid, and fmpy's reader refused the archive."""
+    if not SCHEMA.is_file():
+        pytest.skip(f"{SCHEMA} missing")
+    import shutil
+    if shutil.which("xmllint") is None:
+        pytest.skip("xmllint missing (apt-get install libxml2-utils)")
+    plant, ctl, _ = system
+    ssp = tmp_path / "s.ssp"
+    args = [str(GUIDEWAY), "ssp", "--fmu", f"plant={plant}", "--fmu", f"sky={ctl}",
+            "--param", "sky.c_sky=1000", "--stop-time", "1", "--step-size", "0.001", "-o", str(ssp)]
+    if connect:
+        args += ["--connect", "plant.body.z.vel=sky.v_body"]
+    subprocess.run(args, check=True, capture_output=True, text=True)
+    with zipfile.ZipFile(ssp) as z:
+        ssd = z.read("SystemStructure.ssd")
+    r = xmllint_validate(ssd, tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert (b"<ssd:Connections>" in ssd) == connect
+    from fmpy.ssp.ssd import read_ssd
+    got = read_ssd(str(ssp))  # fmpy validates too
+    assert len(got.system.connections) == (1 if connect else 0)
+
+
+@pytest.mark.parametrize("name", ["a\x01b", "a b", "a%41", "1st"])
+def test_ssp_refuses_a_component_name_that_is_not_its_archive_entry(system, tmp_path, name):
+    plant, _, _ = system
+    out = tmp_path / "bad.ssp"
+    r = subprocess.run([str(GUIDEWAY), "ssp", "--fmu", f"{name}={plant}", "-o", str(out)],
+                       capture_output=True, text=True)
+    assert r.returncode == 1 and "component name" in r.stderr, r.stderr
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-inf", "NaN"])
+def test_ssp_refuses_a_non_finite_parameter_value(system, tmp_path, value):
+    plant, ctl, _ = system
+    out = tmp_path / "bad.ssp"
+    r = subprocess.run([str(GUIDEWAY), "ssp", "--fmu", f"plant={plant}", "--fmu", f"sky={ctl}",
+                        "--param", f"sky.c_sky={value}", "-o", str(out)],
+                       capture_output=True, text=True)
+    assert r.returncode == 1 and "sky.c_sky" in r.stderr and "must be finite" in r.stderr, r.stderr
+    assert not out.exists()
