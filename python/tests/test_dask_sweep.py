@@ -88,6 +88,18 @@ def test_local_cluster_with_seeds(guideway_bin, tmp_path):
     assert [line.split(",")[2] for line in local.splitlines()[1:]] == ["7", "8"] * 3
 
 
+def test_seeds_alone_on_dask_give_the_local_cases_csv(guideway_bin, cluster, tmp_path):
+    """`--seeds` alone (a Monte Carlo run of the model as it is): the cases the binary prints are
+    a seed-only list, and the Dask rows equal the local sweep's."""
+    m = write_model(tmp_path, "qc.json", quarter_car_model())
+    args = [m, "--seeds", "3", "--base-seed", "5", "--metric", "max_abs(body.z.acc)"]
+    local = run_local_sweep(guideway_bin, tmp_path, args, "local")
+    p = run_dask_sweep(tmp_path, args, "dask", ["--scheduler", cluster.address], guideway_bin)
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "dask" / "cases.csv").read_text() == local
+    assert [line.split(",")[1] for line in local.splitlines()[1:]] == ["5", "6", "7"]
+
+
 def test_bad_arguments_fail_before_any_case(guideway_bin, tmp_path):
     """The binary's own validation: a bad range is refused with its message, nothing written."""
     m = write_model(tmp_path, "bridge.json", bridge_model())

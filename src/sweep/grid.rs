@@ -148,8 +148,12 @@ impl CaseSource {
             }
         }
         let paths: Vec<String> = cols.iter().filter(|c| *c != "seed").cloned().collect();
-        if paths.is_empty() {
-            return Err(bad(hl + 1, "no parameter columns".into()));
+        // A `seed` column alone is a list of Monte Carlo cases (what `--seeds` alone prints).
+        if paths.is_empty() && seed_col.is_none() {
+            return Err(bad(
+                hl + 1,
+                "no parameter columns and no seed column".into(),
+            ));
         }
         let mut rows = Vec::new();
         let mut seeds = Vec::new();
@@ -330,5 +334,8 @@ mod tests {
         assert_eq!(c[1].values, vec![20.0]);
         assert_eq!(c[1].seed, Some(4));
         assert!(CaseSource::read_list("a,b\n1\n", "l.csv").is_err());
+        let l = CaseSource::read_list("seed\n7\n9\n", "l.csv").unwrap();
+        let c = l.cases(None).unwrap();
+        assert_eq!((c[1].values.len(), c[1].seed), (0, Some(9)));
     }
 }
