@@ -169,7 +169,8 @@ pub fn build(
             ctx.file,
             format!("{path}.type"),
             format!(
-                "unknown element type \"{ty}\"; known types: {}",
+                "unknown element type \"{ty}\"{}; known types: {}",
+                crate::model::names::hint(ty, known.iter().copied()),
                 known.join(", ")
             ),
         ));

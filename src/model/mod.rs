@@ -12,6 +12,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+pub mod names;
 pub mod path;
 pub mod trains;
 pub mod validate;
@@ -65,9 +66,12 @@ pub struct Model {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Node {
+    #[schemars(pattern(crate::model::names::NAME_PATTERN))]
     pub name: String,
-    /// Components: any of x, y, z, rx, ry, rz, or generalized names (letters, digits, '_').
+    /// Components: any of x, y, z, rx, ry, rz, or generalized names (the name rule; not
+    /// `vel`, `acc`, `jerk`).
     #[serde(default)]
+    #[schemars(inner(pattern(crate::model::names::NAME_PATTERN)))]
     pub components: Vec<String>,
     /// Shorthand for a modal node: adds generalized components q1..qN.
     #[serde(default)]
@@ -78,6 +82,7 @@ pub struct Node {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GuidewayLine {
+    #[schemars(pattern(crate::model::names::NAME_PATTERN))]
     pub name: String,
     /// Position of the first span's left support along the track (length unit). Default 0.
     #[serde(default)]
@@ -94,6 +99,7 @@ pub struct GuidewayLine {
 #[serde(deny_unknown_fields)]
 pub struct Force {
     #[serde(default)]
+    #[schemars(pattern(crate::model::names::NAME_PATTERN))]
     pub name: Option<String>,
     /// Node the force acts on.
     pub node: String,
@@ -144,6 +150,7 @@ pub enum TimeFunction {
 pub enum Roughness {
     /// 1) `y(t) = amplitude sin(omega t + phase)`.
     SineT {
+        #[schemars(pattern(crate::model::names::NAME_PATTERN))]
         name: String,
         amplitude: f64,
         omega: f64,
@@ -152,6 +159,7 @@ pub enum Roughness {
     },
     /// 2) `z(x) = amplitude sin(wavenumber x + phase)` (wavenumber in rad per length unit).
     SineX {
+        #[schemars(pattern(crate::model::names::NAME_PATTERN))]
         name: String,
         amplitude: f64,
         wavenumber: f64,
@@ -160,6 +168,7 @@ pub enum Roughness {
     },
     /// 3) `y(t) = f(t)`, linear interpolation of [t, y] points or a CSV file of two columns.
     TableT {
+        #[schemars(pattern(crate::model::names::NAME_PATTERN))]
         name: String,
         #[serde(default)]
         points: Vec<[f64; 2]>,
@@ -168,6 +177,7 @@ pub enum Roughness {
     },
     /// 4) `z(x) = g(x)`, linear interpolation of [x, z] points or a CSV file of two columns.
     TableX {
+        #[schemars(pattern(crate::model::names::NAME_PATTERN))]
         name: String,
         #[serde(default)]
         points: Vec<[f64; 2]>,
@@ -176,13 +186,17 @@ pub enum Roughness {
     },
     /// A bump of height `height` over `length` from `start` along x, shaped (1 - cos)/2.
     Bump {
+        #[schemars(pattern(crate::model::names::NAME_PATTERN))]
         name: String,
         height: f64,
         length: f64,
         start: f64,
     },
     /// A value set from outside (an FMU input); 0 until set.
-    Input { name: String },
+    Input {
+        #[schemars(pattern(crate::model::names::NAME_PATTERN))]
+        name: String,
+    },
     /// A random profile synthesized from a standard spectrum with a seed (ISO 8608 road classes,
     /// FRA track classes, German high-speed spectra): a smooth function of x.
     Random(crate::guideway::spectra::RandomSpec),
@@ -348,6 +362,7 @@ pub struct Outputs {
 #[serde(deny_unknown_fields)]
 pub struct ComfortMeter {
     /// Prefix of the meter's channels.
+    #[schemars(pattern(crate::model::names::NAME_PATTERN))]
     pub name: String,
     /// An acceleration channel (`body.z.acc`, `seat.y.acc`, a probe's `.z.acc`; angular for We).
     pub channel: String,
@@ -383,6 +398,7 @@ impl Default for Outputs {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Probe {
+    #[schemars(pattern(crate::model::names::NAME_PATTERN))]
     pub name: String,
     pub guideway: String,
     pub x: f64,
@@ -422,6 +438,7 @@ pub struct FmiSection {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FmiParameter {
+    #[schemars(pattern(crate::model::names::NAME_PATTERN))]
     pub name: String,
     pub path: String,
     /// Tunable parameters may change between steps; others only before initialization.
@@ -437,6 +454,7 @@ pub struct FmiParameter {
 pub enum FmiInput {
     /// A force (or moment) on a node component, at an optional offset.
     Force {
+        #[schemars(pattern(crate::model::names::NAME_PATTERN))]
         name: String,
         node: String,
         direction: String,
@@ -447,6 +465,7 @@ pub enum FmiInput {
     },
     /// An actuator force between two attachment points; positive pushes the ends apart.
     Actuator {
+        #[schemars(pattern(crate::model::names::NAME_PATTERN))]
         name: String,
         #[serde(default)]
         a: Option<crate::elements::Point>,
@@ -459,6 +478,7 @@ pub enum FmiInput {
     /// A prescribed displacement of a DOF (steering angle, wall position); the DOF must not be
     /// otherwise constrained and must carry no mass.
     Displacement {
+        #[schemars(pattern(crate::model::names::NAME_PATTERN))]
         name: String,
         dof: String,
         #[serde(default)]
@@ -466,6 +486,7 @@ pub enum FmiInput {
     },
     /// The value of a roughness function of type "input".
     Roughness {
+        #[schemars(pattern(crate::model::names::NAME_PATTERN))]
         name: String,
         roughness: String,
         #[serde(default)]

@@ -54,10 +54,20 @@ pub fn get_mut<'a>(root: &'a mut Value, path: &str) -> Result<&'a mut Value, Str
                 .ok_or_else(|| format!("\"{path}\": index {i} out of range (length {n})"))?
         } else {
             match cur {
-                Value::Array(arr) => arr
-                    .iter_mut()
-                    .find(|v| v.get("name").and_then(Value::as_str) == Some(tok.as_str()))
-                    .ok_or_else(|| format!("\"{path}\": no item named \"{tok}\""))?,
+                Value::Array(arr) => {
+                    let Some(i) = arr
+                        .iter()
+                        .position(|v| v.get("name").and_then(Value::as_str) == Some(tok.as_str()))
+                    else {
+                        let hint = super::names::hint(
+                            &tok,
+                            arr.iter()
+                                .filter_map(|v| v.get("name").and_then(Value::as_str)),
+                        );
+                        return Err(format!("\"{path}\": no item named \"{tok}\"{hint}"));
+                    };
+                    &mut arr[i]
+                }
                 Value::Object(map) => {
                     if !map.contains_key(&tok) {
                         // A documented default that the file leaves out: create it.
@@ -80,9 +90,61 @@ pub fn get_number(root: &Value, path: &str) -> Result<f64, String> {
         Value::Number(n) => n
             .as_f64()
             .ok_or_else(|| format!("\"{path}\" is not a finite number")),
-        Value::Null => Err(format!("\"{path}\" is not set in the model file")),
+        Value::Null => Err(format!(
+            "\"{path}\" is not set in the model file{}",
+            key_hint(root, path)
+        )),
         other => Err(format!("\"{path}\" is not a number: {other}")),
     }
+}
+
+/// For a path that ends in a key the file does not have: "; did you mean ..." with the closest
+/// key present at that level, or nothing.
+fn key_hint(root: &Value, path: &str) -> String {
+    let Ok(toks) = tokens(path) else {
+        return String::new();
+    };
+    let mut cur = root;
+    for (i, tok) in toks.iter().enumerate() {
+        let next = match cur {
+            Value::Object(map) => match map.get(tok) {
+                Some(v) => v,
+                None => {
+                    let Some(key) = super::names::did_you_mean(tok, map.keys().map(String::as_str))
+                    else {
+                        return String::new();
+                    };
+                    let mut fixed = toks.clone();
+                    fixed[i] = key.to_string();
+                    let mut p = String::new();
+                    for t in &fixed {
+                        if !p.is_empty() && !t.starts_with('[') {
+                            p.push('.');
+                        }
+                        p.push_str(t);
+                    }
+                    return format!("; did you mean \"{p}\"?");
+                }
+            },
+            Value::Array(arr) => {
+                let by_index = tok
+                    .strip_prefix('[')
+                    .and_then(|t| t.strip_suffix(']'))
+                    .and_then(|t| t.parse::<usize>().ok())
+                    .and_then(|i| arr.get(i));
+                match by_index.or_else(|| {
+                    arr.iter()
+                        .find(|v| v.get("name").and_then(Value::as_str) == Some(tok.as_str()))
+                }) {
+                    Some(v) => v,
+                    None => return String::new(),
+                }
+            }
+            _ => return String::new(),
+        };
+        cur = next;
+    }
+    String::new()
 }
 
 /// Set a number at `path` (the key must exist or be a documented default).
@@ -127,5 +189,20 @@ mod tests {
         assert!(set_number(&mut v, "elements.b.k", 1.0)
             .unwrap_err()
             .contains("no item named"));
+    }
+
+    #[test]
+    fn typos_get_a_suggestion() {
+        let v = serde_json::json!({"options": {"speed": 3.0},
+            "elements": [{"name": "front_tire", "k": 1.0}]});
+        let e = get_number(&v, "options.sped").unwrap_err();
+        assert!(e.contains("did you mean \"options.speed\"?"), "{e}");
+        let e = get_number(&v, "elements.front_tyre.k").unwrap_err();
+        assert!(e.contains("did you mean \"front_tire\"?"), "{e}");
+        let e = get_number(&v, "elements.front_tire.kk").unwrap_err();
+        assert!(e.contains("did you mean \"elements.front_tire.k\"?"), "{e}");
+        // Nothing close: no suggestion.
+        let e = get_number(&v, "options.gravity_constant").unwrap_err();
+        assert!(!e.contains("did you mean"), "{e}");
     }
 }

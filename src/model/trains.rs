@@ -28,6 +28,7 @@ use std::borrow::Cow;
 #[serde(deny_unknown_fields)]
 pub struct Train {
     /// Name: prefix of the axle nodes (`<name>_axle1`, `<name>_axle2`, ...).
+    #[schemars(pattern(crate::model::names::NAME_PATTERN))]
     pub name: String,
     /// Guideway line the train runs on.
     pub guideway: String,
@@ -223,35 +224,30 @@ pub fn expand<'a>(value: &'a Value, file: &str) -> Result<Cow<'a, Value>, ModelE
     let mut new_constraints = Vec::new();
     let mut new_forces = Vec::new();
     let mut end_time: Option<f64> = None;
-    let mut taken: std::collections::HashSet<String> = value
-        .get("nodes")
-        .and_then(Value::as_array)
-        .map(|a| {
-            a.iter()
-                .filter_map(|n| n.get("name").and_then(Value::as_str).map(str::to_string))
-                .collect()
-        })
-        .unwrap_or_default();
+    // Axle nodes may share no name with a node, element, probe or meter: channel names
+    // (`<axle>.z`) would clash, and the clash is best named here, at the train.
+    let names_in = |ptr: &str| -> Vec<String> {
+        value
+            .pointer(ptr)
+            .and_then(Value::as_array)
+            .map(|a| {
+                a.iter()
+                    .filter_map(|n| n.get("name").and_then(Value::as_str).map(str::to_string))
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    let mut taken: std::collections::HashSet<String> =
+        ["/nodes", "/elements", "/outputs/probes", "/outputs/comfort"]
+            .iter()
+            .flat_map(|p| names_in(p))
+            .collect();
     let mut names = std::collections::HashSet::new();
     for (k, tv) in trains.iter().enumerate() {
         let path = format!("$.trains[{k}]");
         let t: RawTrain = crate::elements::parse(tv, file, &path)?;
         let kind = parse_kind(&t.train, file, &format!("{path}.train"))?;
-        if t.name.is_empty()
-            || !t
-                .name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_')
-        {
-            return Err(ModelError::new(
-                file,
-                format!("{path}.name"),
-                format!(
-                    "train names are letters, digits and '_', got \"{}\"",
-                    t.name
-                ),
-            ));
-        }
+        crate::model::names::check_name(file, &format!("{path}.name"), "train", &t.name)?;
         if !names.insert(t.name.clone()) {
             return Err(ModelError::new(
                 file,
@@ -317,7 +313,7 @@ pub fn expand<'a>(value: &'a Value, file: &str) -> Result<Cow<'a, Value>, ModelE
                 return Err(ModelError::new(
                     file,
                     format!("{path}.name"),
-                    format!("axle node \"{node}\" clashes with an existing node"),
+                    format!("axle node \"{node}\" clashes with a node, element, probe or comfort meter of that name"),
                 ));
             }
             new_nodes.push(json!({"name": node, "components": ["z"]}));

@@ -39,13 +39,7 @@ impl DofMap {
         let mut map = DofMap::default();
         for (k, n) in nodes.iter().enumerate() {
             let path = format!("$.nodes[{k}]");
-            if !valid_name(&n.name) {
-                return Err(ModelError::new(
-                    file,
-                    format!("{path}.name"),
-                    format!("node names are letters, digits and '_', got \"{}\"", n.name),
-                ));
-            }
+            crate::model::names::check_name(file, &format!("{path}.name"), "node", &n.name)?;
             if map.by_name.contains_key(&n.name) {
                 return Err(ModelError::new(
                     file,
@@ -73,13 +67,12 @@ impl DofMap {
             }
             let mut seen = std::collections::HashSet::new();
             for (j, c) in comps.iter().enumerate() {
-                if !valid_name(c) || c.contains('.') {
-                    return Err(ModelError::new(
-                        file,
-                        format!("{path}.components[{j}]"),
-                        format!("invalid component name \"{c}\""),
-                    ));
-                }
+                crate::model::names::check_name(
+                    file,
+                    &format!("{path}.components[{j}]"),
+                    "component",
+                    c,
+                )?;
                 if ["vel", "acc", "jerk"].contains(&c.as_str()) {
                     return Err(ModelError::new(
                         file,
@@ -172,10 +165,7 @@ impl DofMap {
     }
 }
 
-/// Names are identifiers: letters, digits, '_' and '-', not starting with a digit.
+/// The one name rule ([`crate::model::names::is_name`]).
 pub fn valid_name(s: &str) -> bool {
-    !s.is_empty()
-        && s.chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-        && !s.starts_with(|c: char| c.is_ascii_digit())
+    crate::model::names::is_name(s)
 }
