@@ -199,6 +199,7 @@ impl Simulation {
             inputs: meter_inputs,
             channels: meter_channels,
         } = build_meters(&sys, &model, file)?;
+        crate::output::check_unique(&sys, &meter_channels, file)?;
         let channels = crate::output::select(
             &sys,
             &meter_channels,
@@ -234,8 +235,10 @@ impl Simulation {
             let value = crate::model::path::get_number(&source, &p.path)
                 .or_else(|e| {
                     // A documented default left out of the file: read it from the typed model.
+                    // Its error is the better one: the typed model has every key, so a typo
+                    // gets its "did you mean".
                     let typed = serde_json::to_value(&model).map_err(|_| e.clone())?;
-                    crate::model::path::get_number(&typed, &p.path).map_err(|_| e)
+                    crate::model::path::get_number(&typed, &p.path)
                 })
                 .map_err(|e| ModelError::new(file, format!("{path}.path"), e))?;
             if !names.insert(p.name.clone()) {
@@ -1162,7 +1165,6 @@ fn build_meters(
             channels,
         });
     }
-    let catalogue = crate::output::catalogue(sys);
     let mut names = std::collections::HashSet::new();
     for (k, spec) in model.outputs.comfort.iter().enumerate() {
         let path = format!("$.outputs.comfort[{k}]");
@@ -1225,13 +1227,7 @@ fn build_meters(
         let meter = meters.len();
         for what in MeterOutput::ALL {
             let name = format!("{}.{}", spec.name, what.suffix());
-            if catalogue.iter().any(|c| c.name == name) {
-                return Err(ModelError::new(
-                    file,
-                    format!("{path}.name"),
-                    format!("meter channel \"{name}\" is already a channel of the model: choose another name"),
-                ));
-            }
+            // A clash with another channel is refused by `output::check_unique`, naming both.
             let quantity = match (what, rotational) {
                 (MeterOutput::Vdv, false) => Quantity::VibrationDose,
                 (MeterOutput::Vdv, true) => Quantity::AngularVibrationDose,

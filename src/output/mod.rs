@@ -125,11 +125,12 @@ pub fn select(
                     .take(6)
                     .map(|c| c.name.as_str())
                     .collect::<Vec<_>>();
+                let typo = crate::model::names::hint(n, cat.iter().map(|c| c.name.as_str()));
                 return Err(ModelError::new(
                     file,
                     format!("{path}[{k}]"),
                     format!(
-                        "unknown channel \"{n}\"{}",
+                        "unknown channel \"{n}\"{typo}{}",
                         if hint.is_empty() {
                             String::new()
                         } else {
@@ -143,6 +144,67 @@ pub fn select(
     let mut seen = std::collections::HashSet::new();
     out.retain(|c| seen.insert(c.name.clone()));
     Ok(out)
+}
+
+/// Refuse a model in which two things give the same channel name (a node `tire` with a
+/// component `force` beside a spring `tire`): one would silently shadow the other. `extra`:
+/// the comfort meters' channels.
+pub fn check_unique(sys: &System, extra: &[Channel], file: &str) -> Result<(), ModelError> {
+    let cat = catalogue(sys);
+    let mut seen: std::collections::HashMap<&str, Source> = std::collections::HashMap::new();
+    for c in cat.iter().chain(extra) {
+        if let Some(first) = seen.insert(c.name.as_str(), c.source) {
+            let (a, pa) = origin(sys, first, &c.name);
+            let (b, pb) = origin(sys, c.source, &c.name);
+            return Err(ModelError::new(
+                file,
+                pb,
+                format!(
+                    "channel \"{}\" is given by {a} ({pa}) and by {b}: every channel name must be unique; rename one",
+                    c.name
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// What gives a channel, and the JSON path of its name.
+fn origin(sys: &System, src: Source, channel: &str) -> (String, String) {
+    match src {
+        Source::Dof { dof, .. } => {
+            let k = sys
+                .dofs
+                .nodes()
+                .iter()
+                .rposition(|n| n.first <= dof)
+                .unwrap_or(0);
+            let n = &sys.dofs.nodes()[k];
+            (
+                format!(
+                    "node \"{}\" (component \"{}\")",
+                    n.name,
+                    sys.dofs.component(dof)
+                ),
+                format!("$.nodes[{k}].name"),
+            )
+        }
+        Source::Element { elem, .. } => (
+            format!("element \"{}\"", sys.elements[elem].name()),
+            format!("$.elements[{elem}].name"),
+        ),
+        Source::Probe { probe, .. } => (
+            format!("probe \"{}\"", sys.probes[probe].name),
+            format!("$.outputs.probes[{probe}].name"),
+        ),
+        Source::Meter { meter, .. } => (
+            format!(
+                "comfort meter \"{}\"",
+                channel.rsplit_once('.').map_or(channel, |(m, _)| m)
+            ),
+            format!("$.outputs.comfort[{meter}].name"),
+        ),
+    }
 }
 
 /// Everything the channels are computed from at one state.
