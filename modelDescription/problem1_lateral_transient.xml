@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="APLDYN problem 1: lateral transient of a rubber-tired vehicle with a wall follower (30 mph)" guid="{b4a43b1a-faeb-9d6f-c4fd-c6632b2bbafe}" description="APLDYN problem 1: lateral transient of a rubber-tired vehicle with a wall follower (30 mph)" generationTool="guideway 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="APLDYN problem 1: lateral transient of a rubber-tired vehicle with a wall follower (30 mph)" guid="{feb25cdd-80d4-e7db-d990-ced25d85089d}" description="APLDYN problem 1: lateral transient of a rubber-tired vehicle with a wall follower (30 mph)" generationTool="guideway 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="problem1_lateral_transient" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="1">

@@ -58,16 +58,33 @@ pub struct Experiment {
     pub tolerance: Option<f64>,
 }
 
-/// GUID of a model: a hash of the model file's bytes and the runtime's version, formatted as a
-/// UUID. The packager writes it to modelDescription.xml; fmi2Instantiate recomputes it from
-/// `resources/model.json` and refuses a mismatch.
+/// GUID of a model without data files: [`package_guid`] with no resources.
 pub fn model_guid(model_bytes: &[u8]) -> String {
+    package_guid(model_bytes, &[])
+}
+
+/// GUID of a packed model: a hash of the runtime's version, the model file's bytes and every
+/// packed data file's name (inside `resources/`) and bytes, in name order, formatted as a UUID.
+/// The packager writes it to modelDescription.xml; fmi2Instantiate recomputes it from
+/// `resources/` and refuses a mismatch, so a replaced data file is refused like a replaced
+/// model. Without data files it is the hash of the model alone (model JSON never holds a NUL
+/// byte, so the separator below cannot be forged by the model's bytes).
+pub fn package_guid(model_bytes: &[u8], resources: &[(String, Vec<u8>)]) -> String {
     use sha2::{Digest, Sha256};
     let mut h = Sha256::new();
     h.update(b"guideway-runtime-");
     h.update(env!("CARGO_PKG_VERSION").as_bytes());
     h.update([0u8]);
     h.update(model_bytes);
+    let mut sorted: Vec<&(String, Vec<u8>)> = resources.iter().collect();
+    sorted.sort_by(|a, b| a.0.cmp(&b.0));
+    for (name, data) in sorted {
+        h.update(b"\0resource\0");
+        h.update((name.len() as u64).to_le_bytes());
+        h.update(name.as_bytes());
+        h.update((data.len() as u64).to_le_bytes());
+        h.update(data);
+    }
     let d = h.finalize();
     let x: String = d.iter().take(16).map(|b| format!("{b:02x}")).collect();
     format!(
@@ -78,6 +95,42 @@ pub fn model_guid(model_bytes: &[u8]) -> String {
         &x[16..20],
         &x[20..32]
     )
+}
+
+/// Data files a model references, relative to the model file's directory, sorted.
+pub fn data_files_of(model: &Model) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for r in &model.roughness {
+        if let crate::model::Roughness::TableT { file: Some(f), .. }
+        | crate::model::Roughness::TableX { file: Some(f), .. } = r
+        {
+            out.push(PathBuf::from(f));
+        }
+    }
+    for f in &model.forces {
+        if let crate::model::TimeFunction::Table { file: Some(f), .. } = &f.history {
+            out.push(PathBuf::from(f));
+        }
+    }
+    if let Initial::File { file } = &model.initial {
+        out.push(PathBuf::from(file));
+    }
+    out.sort();
+    out.dedup();
+    out
+}
+
+/// A data file's path inside `resources/` (forward slashes), or `None` if it would leave it.
+pub fn resource_name(rel: &Path) -> Option<String> {
+    let mut parts = Vec::new();
+    for c in rel.components() {
+        match c {
+            std::path::Component::Normal(p) => parts.push(p.to_str()?.to_string()),
+            std::path::Component::CurDir => {}
+            _ => return None,
+        }
+    }
+    (!parts.is_empty()).then(|| parts.join("/"))
 }
 
 /// Everything an FMU state holds: integration state, parameter and input values.
@@ -570,25 +623,29 @@ impl Simulation {
     }
     /// Data files the model references, relative to the model file's directory.
     pub fn data_files(&self) -> Vec<PathBuf> {
-        let mut out = Vec::new();
-        for r in &self.model.roughness {
-            if let crate::model::Roughness::TableT { file: Some(f), .. }
-            | crate::model::Roughness::TableX { file: Some(f), .. } = r
-            {
-                out.push(PathBuf::from(f));
+        data_files_of(&self.model)
+    }
+
+    /// The data files as packed in an FMU: (name inside `resources/`, bytes), read from the
+    /// model's directory. The packager packs and hashes these; the runtime hashes them again.
+    pub fn packed_resources(&self) -> Result<Vec<(String, Vec<u8>)>> {
+        let mut out: Vec<(String, Vec<u8>)> = Vec::new();
+        for rel in self.data_files() {
+            let name = resource_name(&rel).ok_or_else(|| {
+                Error::Usage(format!(
+                    "{}: data file {} must be a relative path inside the model's directory to be packed",
+                    self.file,
+                    rel.display()
+                ))
+            })?;
+            if out.iter().any(|(n, _)| *n == name) {
+                continue; // `./road.csv` and `road.csv`
             }
+            let src = self.base_dir.join(&rel);
+            let data = std::fs::read(&src).map_err(|e| Error::io(&src, e))?;
+            out.push((name, data));
         }
-        for f in &self.model.forces {
-            if let crate::model::TimeFunction::Table { file: Some(f), .. } = &f.history {
-                out.push(PathBuf::from(f));
-            }
-        }
-        if let Initial::File { file } = &self.model.initial {
-            out.push(PathBuf::from(file));
-        }
-        out.sort();
-        out.dedup();
-        out
+        Ok(out)
     }
 
     fn var(&self, vr: usize) -> Result<(&Variable, VarRef)> {

@@ -1981,3 +1981,45 @@ fn divergence_is_reported_and_never_hands_out_nan() {
     sim.advance_to((k + 1) as f64 * h).unwrap();
     assert!(sim.get_real(fmu.outputs[0] as usize).unwrap().is_finite());
 }
+
+// ---------------------------------------------------------------------------------------------
+// Integrity of the packed data files.
+
+/// The GUID covers every packed data file, not only model.json: an FMU whose
+/// `resources/data/problem1_wall.csv` was replaced (different physics: the wall moves 2 in, not
+/// 1) is refused by fmi2Instantiate, with the reason logged; restored, it instantiates again.
+#[test]
+fn a_replaced_data_file_is_refused_at_instantiation() {
+    let fmu = Fmu::open(fmu_b(), &root().join(EX_B));
+    let wall = fmu._dir.path().join("resources/data/problem1_wall.csv");
+    let original = std::fs::read_to_string(&wall).unwrap();
+    assert!(original.contains("0.35,1.0"), "{original}");
+    let free = |c: fmi2Component| {
+        // SAFETY: `c` is a live instance of this FMU, freed once.
+        unsafe { (fmu.api.FreeInstance)(c) }
+    };
+    let sink = Sink::keeping();
+    let c = fmu.instantiate("intact", &sink, false);
+    assert!(!c.is_null(), "{:?}", sink.text.lock().unwrap());
+    free(c);
+
+    std::fs::write(&wall, original.replace("0.35,1.0", "0.35,2.0")).unwrap();
+    let sink = Sink::keeping();
+    let c = fmu.instantiate("tampered", &sink, false);
+    let log = sink.text.lock().unwrap().clone();
+    if !c.is_null() {
+        free(c);
+    }
+    assert!(c.is_null(), "a replaced data file was accepted: {log:?}");
+    assert!(
+        log.iter()
+            .any(|(s, m)| *s == ERROR && m.contains("GUID") && m.contains("data file")),
+        "{log:?}"
+    );
+
+    std::fs::write(&wall, &original).unwrap();
+    let sink = Sink::keeping();
+    let c = fmu.instantiate("restored", &sink, false);
+    assert!(!c.is_null(), "{:?}", sink.text.lock().unwrap());
+    free(c);
+}

@@ -257,7 +257,7 @@ pub(crate) mod ffi {
             let token = unsafe { c_string(guid) }.unwrap_or_default();
             if token != model_guid {
                 return fail(format!(
-                    "GUID {token:?} does not match the packed model's GUID {model_guid:?} (modelDescription.xml and resources/model.json are from different exports)"
+                    "GUID {token:?} does not match the packed model's GUID {model_guid:?} (modelDescription.xml and resources/ are from different exports, or resources/model.json or a data file it names was changed)"
                 ));
             }
             let panic_at = std::env::var(PANIC_HOOK_VAR)

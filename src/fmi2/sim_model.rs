@@ -2,7 +2,7 @@
 
 use super::FmuModel;
 use crate::error::Error;
-use crate::sim::{model_guid, Experiment, SimState, Simulation, Variable};
+use crate::sim::{package_guid, Experiment, SimState, Simulation, Variable};
 use std::path::Path;
 
 /// The model file inside an FMU's `resources` directory.
@@ -15,9 +15,10 @@ impl FmuModel for Simulation {
         let path = resources.join(MODEL_FILE);
         // One read: the GUID and the model come from the same bytes.
         let bytes = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
-        let guid = model_guid(&bytes);
         let text = String::from_utf8(bytes).map_err(|e| Error::io(&path, e))?;
         let sim = Simulation::from_json_str(&text, resources, &path.display().to_string())?;
+        // The GUID covers the data files too: a replaced resources/road.csv is refused.
+        let guid = package_guid(text.as_bytes(), &sim.packed_resources()?);
         Ok((sim, guid))
     }
     fn variables(&self) -> &[Variable] {

@@ -2,8 +2,8 @@
 //!
 //! No compiler runs: every FMU carries the same engine library (`binaries/linux64/<ID>.so`) and
 //! its model as data (`resources/model.json` plus the data files it references). The GUID in
-//! modelDescription.xml is [`crate::sim::model_guid`] of the model bytes as packed, which
-//! fmi2Instantiate checks.
+//! modelDescription.xml is [`crate::sim::package_guid`] of the model and data files as packed,
+//! which fmi2Instantiate checks.
 
 pub mod description;
 pub mod ssp;
@@ -11,11 +11,11 @@ pub mod xml;
 
 use crate::error::{Error, Result};
 use crate::fmi2::sim_model::MODEL_FILE;
-use crate::sim::{model_guid, Causality, Simulation};
+use crate::sim::{package_guid, Causality, Simulation};
 use crate::units::unit_of;
 use description::ModelDescription;
 use std::io::{Read, Write};
-use std::path::{Component, Path, PathBuf};
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 use xml::Element;
 
@@ -87,7 +87,7 @@ pub fn model_description_xml(model_path: &Path, model_identifier: Option<&str>) 
     let sim = Simulation::from_json_str(&text, &base, &model_path.display().to_string())?;
     let md = ModelDescription::new(
         sim.title(),
-        &model_guid(&bytes),
+        &package_guid(&bytes, &sim.packed_resources()?),
         &id,
         sim.units(),
         sim.variables(),
@@ -122,7 +122,24 @@ pub fn export_with_runtime(
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("."));
     let sim = Simulation::from_json_str(&text, &base, &model_path.display().to_string())?;
-    let guid = model_guid(&bytes);
+    let data = data_entries(&sim, model_path, &base)?;
+    // The FMU never replaces what it is made from.
+    crate::output::write::refuse_overwrite(
+        out,
+        [("the model", model_path), ("the runtime library", runtime)]
+            .into_iter()
+            .chain(
+                data.iter()
+                    .map(|(_, src)| ("a data file of the model", src.as_path())),
+            ),
+    )?;
+    // The GUID covers the data files' bytes as packed (the runtime recomputes it).
+    let mut resources = Vec::with_capacity(data.len());
+    for (inside, src) in &data {
+        let bytes = std::fs::read(src).map_err(|e| Error::io(src, e))?;
+        resources.push((inside.clone(), bytes));
+    }
+    let guid = package_guid(&bytes, &resources);
     let md = ModelDescription::new(
         sim.title(),
         &guid,
@@ -144,20 +161,8 @@ pub fn export_with_runtime(
         (format!("binaries/{PLATFORM}/{id}.so"), lib),
         (format!("resources/{MODEL_FILE}"), bytes),
     ];
-    let data = data_entries(&sim, model_path, &base)?;
-    // The FMU never replaces what it is made from.
-    crate::output::write::refuse_overwrite(
-        out,
-        [("the model", model_path), ("the runtime library", runtime)]
-            .into_iter()
-            .chain(
-                data.iter()
-                    .map(|(_, src)| ("a data file of the model", src.as_path())),
-            ),
-    )?;
-    for (inside, src) in &data {
-        let bytes = std::fs::read(src).map_err(|e| Error::io(src, e))?;
-        entries.push((format!("resources/{inside}"), bytes));
+    for (inside, data) in resources {
+        entries.push((format!("resources/{inside}"), data));
     }
     entries.push((
         "documentation/index.html".into(),
@@ -267,7 +272,7 @@ fn data_entries(
     // (packed name, JSON path, source)
     let mut packed: Vec<(String, String, PathBuf)> = Vec::new();
     for (json, rel) in data_file_refs(sim) {
-        let inside = packed_path(&rel).ok_or_else(|| {
+        let inside = crate::sim::resource_name(&rel).ok_or_else(|| {
             refuse(
                 &json,
                 &rel,
@@ -312,19 +317,6 @@ fn data_entries(
         packed.push((inside, json, src));
     }
     Ok(packed.into_iter().map(|(n, _, s)| (n, s)).collect())
-}
-
-/// A data file's path inside `resources/` (forward slashes), or `None` if it would leave it.
-fn packed_path(rel: &Path) -> Option<String> {
-    let mut parts = Vec::new();
-    for c in rel.components() {
-        match c {
-            Component::Normal(p) => parts.push(p.to_str()?.to_string()),
-            Component::CurDir => {}
-            _ => return None,
-        }
-    }
-    (!parts.is_empty()).then(|| parts.join("/"))
 }
 
 /// `[A-Za-z_][A-Za-z0-9_]*`.
@@ -524,11 +516,27 @@ pub fn info(fmu_path: &Path) -> Result<String> {
     }
     // Consistency: the GUID fmi2Instantiate will check, and the library it will load.
     let model = read(&mut zip, &format!("resources/{MODEL_FILE}"))?;
-    let packed = model_guid(&model);
+    // The data files the packed model names, read from the archive as the runtime reads them.
+    let mut resources = Vec::new();
+    let model_text = String::from_utf8_lossy(&model).into_owned();
+    if let Ok((_, m)) = crate::sim::parse_model(&model_text, MODEL_FILE) {
+        for rel in crate::sim::data_files_of(&m) {
+            if let Some(name) = crate::sim::resource_name(&rel) {
+                if !resources
+                    .iter()
+                    .any(|(n, _): &(String, Vec<u8>)| *n == name)
+                {
+                    let data = read(&mut zip, &format!("resources/{name}")).unwrap_or_default();
+                    resources.push((name, data));
+                }
+            }
+        }
+    }
+    let packed = package_guid(&model, &resources);
     let guid_ok = packed == md.guid;
     let _ = writeln!(
         s,
-        "  check        resources/{MODEL_FILE} GUID {}",
+        "  check        resources/{MODEL_FILE} and data files GUID {}",
         if guid_ok {
             "matches"
         } else {
@@ -577,14 +585,14 @@ mod tests {
     #[test]
     fn data_files_stay_inside_resources() {
         assert_eq!(
-            packed_path(Path::new("data/road.csv")).as_deref(),
+            crate::sim::resource_name(Path::new("data/road.csv")).as_deref(),
             Some("data/road.csv")
         );
         assert_eq!(
-            packed_path(Path::new("./road.csv")).as_deref(),
+            crate::sim::resource_name(Path::new("./road.csv")).as_deref(),
             Some("road.csv")
         );
-        assert_eq!(packed_path(Path::new("../road.csv")), None);
-        assert_eq!(packed_path(Path::new("/abs/road.csv")), None);
+        assert_eq!(crate::sim::resource_name(Path::new("../road.csv")), None);
+        assert_eq!(crate::sim::resource_name(Path::new("/abs/road.csv")), None);
     }
 }
