@@ -91,8 +91,9 @@ impl Element {
 
 /// Escape text for attribute values and character data: the five XML specials, and the
 /// whitespace control characters that attribute-value normalization would otherwise turn into
-/// spaces (XML 1.0 section 3.3.3). Other C0 controls are not allowed in XML 1.0 at all and are
-/// replaced by U+FFFD.
+/// spaces (XML 1.0 section 3.3.3). Characters XML 1.0 does not allow at all (other C0 controls,
+/// U+FFFE, U+FFFF; section 2.2), not even as references, are replaced by U+FFFD, so that no
+/// input gives a file that is not well-formed (the model loader refuses them in free text).
 pub fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for ch in s.chars() {
@@ -105,7 +106,7 @@ pub fn escape(s: &str) -> String {
             '\n' => out.push_str("&#10;"),
             '\r' => out.push_str("&#13;"),
             '\t' => out.push_str("&#9;"),
-            c if (c as u32) < 0x20 => out.push('\u{FFFD}'),
+            c if !crate::model::names::is_xml_char(c) => out.push('\u{FFFD}'),
             c => out.push(c),
         }
     }
@@ -128,6 +129,9 @@ mod tests {
         // Line breaks survive attribute normalization only as character references.
         assert_eq!(escape("x\ny\tz"), "x&#10;y&#9;z");
         assert_eq!(escape("bell\u{7}"), "bell\u{FFFD}");
+        // Not characters in XML 1.0 at all (section 2.2): replaced, never written.
+        assert_eq!(escape("a\u{FFFF}b\u{FFFE}"), "a\u{FFFD}b\u{FFFD}");
+        assert_eq!(escape("\u{10FFFF}\u{E000}"), "\u{10FFFF}\u{E000}");
         assert_eq!(escape("Müller €"), "Müller €");
     }
 
