@@ -237,6 +237,18 @@ pub fn metrics_report(
             cols[c].push(v);
         }
     }
+    // NaN and inf parse as numbers; in the time column or a channel measured they would give
+    // NaN figures (or a refusal of the sampling with a wrong reason).
+    let finite = |c: usize| match cols[c].iter().position(|v| !v.is_finite()) {
+        Some(r) => Err(usage(format!(
+            "results CSV: row {}, column `{}`: not a finite number: {}",
+            r + 2,
+            header[c],
+            cols[c][r]
+        ))),
+        None => Ok(()),
+    };
+    finite(0)?;
     let t = &cols[0];
     if t.len() < 2 {
         return Err(usage(format!(
@@ -296,8 +308,28 @@ pub fn metrics_report(
         "{:<28} {:>4} {:>4} {:>11} {:>11} {:>11} {:>11} {:>7} {:>11} {:>6}",
         "channel", "axis", "W", "rms", "max|a|", "a_w", "VDV", "crest", "MTVV", "Wz"
     );
+    for &(c, _) in &selected {
+        finite(c)?;
+    }
     for (c, ax) in selected {
         let m = channel_metrics(&cols[c], dt, ax, unit_to_m)?;
+        // Finite samples can still overflow (a^4 of 1e100 in the VDV): never print inf or NaN.
+        let figures = [
+            ("rms", m.rms),
+            ("max|a|", m.max_abs),
+            ("a_w", m.a_w),
+            ("VDV", m.vdv),
+            ("crest", m.crest_factor),
+            ("MTVV", m.mtvv),
+            ("Wz", m.wz),
+        ];
+        if let Some((what, v)) = figures.iter().find(|(_, v)| !v.is_finite()) {
+            return Err(usage(format!(
+                "results CSV: column `{}`: {what} is {v} (values out of range: max |a| = {:e})",
+                header[c],
+                max_abs(&cols[c])
+            )));
+        }
         let _ = writeln!(
             out,
             "{:<28} {:>4} {:>4} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>7.3} {:>11.4e} {:>6.3}",
