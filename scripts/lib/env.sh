@@ -4,7 +4,8 @@
 #     source "$(dirname "$0")/lib/env.sh"
 #
 # It makes sure that
-#   1. libclang is present (bindgen, used by fmi-sys, needs it); installed with apt when we are root;
+#   1. libclang is present (bindgen, used by fmi-sys, needs it), and xmllint (libxml2-utils: the
+#      FMI 2.0 XSD check of tests/python/test_xsd.py); installed with apt when we are root;
 #   2. REPO/.venv exists and holds exactly tests/requirements.txt (reinstalled only when that file,
 #      or the interpreter, changes: a hash stamp is kept inside .venv);
 #   3. VENV_PY points at the venv's python, .venv/bin is first on PATH, REPO is exported.
@@ -68,6 +69,11 @@ _gw_ensure_libclang() {
     fi
 }
 
+_gw_ensure_xmllint() {
+    command -v xmllint >/dev/null 2>&1 && return 0
+    _gw_apt_install libxml2-utils
+}
+
 _gw_make_venv() {
     local py="$1" venv="$2"
     rm -rf "$venv"
@@ -122,6 +128,7 @@ _gw_ensure_venv() {
 
 _gw_env_main() {
     _gw_ensure_libclang || return 1
+    _gw_ensure_xmllint || return 1
     # Two scripts started together must not build the same venv at once.
     if command -v flock >/dev/null 2>&1; then
         local lockfd lock
