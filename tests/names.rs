@@ -248,6 +248,14 @@ fn tricky_char() -> impl Strategy<Value = char> {
     ]
 }
 
+/// Names: half identifiers (to reach the description), half anything.
+fn name_like() -> impl Strategy<Value = String> {
+    prop_oneof![
+        "[A-Za-z_][A-Za-z0-9_]{0,5}",
+        prop::collection::vec(tricky_char(), 0..6).prop_map(|v| v.into_iter().collect()),
+    ]
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 256, .. ProptestConfig::default() })]
 
@@ -257,12 +265,10 @@ proptest! {
     #[test]
     fn whatever_loads_gives_a_description_that_parses(
         title in prop::collection::vec(tricky_char(), 0..12),
-        element in prop::collection::vec(tricky_char(), 0..6),
-        param in prop::collection::vec(tricky_char(), 0..6),
+        element in name_like(),
+        param in name_like(),
     ) {
         let title: String = title.into_iter().collect();
-        let element: String = element.into_iter().collect();
-        let param: String = param.into_iter().collect();
         let ident = |s: &str| {
             let mut cs = s.chars();
             matches!(cs.next(), Some(c) if c == '_' || c.is_ascii_alphabetic())
