@@ -536,7 +536,11 @@ fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) ->
     let plot_names = guideway::output::plot_files(&sim.model().outputs.plots, sim.file())?;
     let csv = out.join("results.csv");
     let summary_path = out.join("summary.txt");
-    let mut outputs = vec![csv.clone(), summary_path.clone()];
+    let mut outputs = vec![
+        csv.clone(),
+        guideway::output::meta::sidecar_path(&csv),
+        summary_path.clone(),
+    ];
     outputs.extend(plot_names.iter().map(|n| out.join(n)));
     let base = model.parent().unwrap_or(Path::new("."));
     let data: Vec<PathBuf> = sim.data_files().iter().map(|f| base.join(f)).collect();
@@ -586,6 +590,7 @@ fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) ->
     let wall = started.elapsed().as_secs_f64();
 
     write_csv_into(csv_tmp, &rec)?;
+    let meta = write_results_meta(&sim, model, &csv)?;
     let plots = write_plots(&sim, &rec, out, &plot_names)?;
     if let Some(tmp) = state_tmp {
         let text = serde_json::to_string_pretty(&sim.saved_state())
@@ -602,10 +607,40 @@ fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) ->
         rec.time.len(),
         rec.names.len()
     );
+    outln!("wrote {}", meta.display());
     for p in plots {
         outln!("wrote {}", p.display());
     }
     Ok(())
+}
+
+/// results.meta.json beside results.csv: units, the model's path and SHA-256, the program, the
+/// command line and each channel's unit.
+fn write_results_meta(sim: &Simulation, model: &Path, csv: &Path) -> Result<PathBuf> {
+    use guideway::output::meta::{sha256_hex, write_meta, ModelOrigin, ResultsMeta};
+    let channels = sim
+        .channels()
+        .iter()
+        .map(|c| {
+            (
+                c.name.clone(),
+                guideway::units::unit_of(sim.units(), c.quantity)
+                    .name
+                    .to_string(),
+            )
+        })
+        .collect();
+    let meta = ResultsMeta {
+        units: sim.units().name().to_string(),
+        model: Some(ModelOrigin {
+            path: model.display().to_string(),
+            sha256: std::fs::read(model).ok().map(|b| sha256_hex(&b)),
+        }),
+        created_by: format!("guideway {}", env!("CARGO_PKG_VERSION")),
+        command: Some(std::env::args().collect::<Vec<_>>().join(" ")),
+        channels,
+    };
+    write_meta(csv, &meta)
 }
 
 fn summary(

@@ -3,6 +3,7 @@
 //! (`body.z`, `body.z.acc`, `front_tire.force`); the FMU uses the same names.
 
 pub mod csv;
+pub mod meta;
 pub mod plot;
 pub mod write;
 
