@@ -168,9 +168,14 @@ enum Cmd {
         /// Channels (default: every `*.acc` channel of an x, y or z component).
         #[arg(long = "channel")]
         channels: Vec<String>,
-        /// Unit system of the results: SI or lbf-in-s (inches are converted to metres).
-        #[arg(long, default_value = "SI")]
-        units: String,
+        /// Unit system of the results: SI or lbf-in-s (inches are converted to metres). Default:
+        /// the one results.meta.json beside the file records; required without it.
+        #[arg(long)]
+        units: Option<String>,
+        /// ISO 2631-1 weighting of every channel: Wk, Wd, Wc, We, Wj or Wf (default: Wk for z,
+        /// Wd for x and y).
+        #[arg(long)]
+        weighting: Option<String>,
     },
 }
 
@@ -455,21 +460,32 @@ fn run(cli: Cli) -> Result<()> {
             results,
             channels,
             units,
+            weighting,
         } => {
             let text = std::fs::read_to_string(&results).map_err(|e| Error::io(&results, e))?;
-            let to_m = match units.as_str() {
-                "SI" => 1.0,
-                "lbf-in-s" => 0.0254,
-                other => {
-                    return Err(Error::Usage(format!(
-                        "--units: SI or lbf-in-s, got \"{other}\""
-                    )))
-                }
-            };
+            let (system, warning) = results_units(&results, units.as_deref())?;
+            if let Some(w) = warning {
+                warn(format_args!("warning: {w}"));
+            }
+            let to_m = guideway::units::unit_of(system, guideway::units::Quantity::Length).factor;
+            let weighting = weighting
+                .map(|w| {
+                    use guideway::metrics::weighting::Weighting::*;
+                    [Wk, Wd, Wc, We, Wj, Wf]
+                        .into_iter()
+                        .find(|k| k.name().eq_ignore_ascii_case(&w))
+                        .ok_or_else(|| {
+                            Error::Usage(format!(
+                                "--weighting: Wk, Wd, Wc, We, Wj or Wf, got \"{w}\""
+                            ))
+                        })
+                })
+                .transpose()?;
             let chans = (!channels.is_empty()).then_some(channels.as_slice());
+            outln!("# units of {}: {}", results.display(), system.name());
             out!(
                 "{}",
-                guideway::metrics::metrics_report(&text, chans, None, to_m)?
+                guideway::metrics::metrics_report(&text, chans, None, weighting, to_m)?
             );
             Ok(())
         }
@@ -779,6 +795,52 @@ fn units_label(sim: &Simulation, channels: &[String]) -> String {
         String::new()
     } else {
         format!("[{}]", units.join(", "))
+    }
+}
+
+/// The unit system of a results file: the one its sidecar (results.meta.json) records, which
+/// `--units` overrides with a warning when the two differ; without a sidecar `--units` is
+/// required (a guess is how a model in inches gets an a_w 39 times too large).
+fn results_units(
+    results: &Path,
+    given: Option<&str>,
+) -> Result<(guideway::units::UnitSystem, Option<String>)> {
+    use guideway::units::UnitSystem;
+    let given = given
+        .map(|u| {
+            UnitSystem::parse(u)
+                .ok_or_else(|| Error::Usage(format!("--units: SI or lbf-in-s, got \"{u}\"")))
+        })
+        .transpose()?;
+    let meta = guideway::output::meta::read_meta(results)?;
+    let side = guideway::output::meta::sidecar_path(results);
+    let recorded = match &meta {
+        Some(m) => Some(UnitSystem::parse(&m.units).ok_or_else(|| {
+            Error::io(
+                &side,
+                format!("$.units: SI or lbf-in-s, got \"{}\"", m.units),
+            )
+        })?),
+        None => None,
+    };
+    match (given, recorded) {
+        (Some(g), Some(r)) if g != r => Ok((
+            g,
+            Some(format!(
+                "--units {} contradicts {} (\"units\": \"{}\"); using {}",
+                g.name(),
+                side.display(),
+                r.name(),
+                g.name()
+            )),
+        )),
+        (Some(g), _) => Ok((g, None)),
+        (None, Some(r)) => Ok((r, None)),
+        (None, None) => Err(Error::Usage(format!(
+            "{}: the unit system of the results is unknown (no {}): give --units SI or --units lbf-in-s",
+            results.display(),
+            side.display()
+        ))),
     }
 }
 

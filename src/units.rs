@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 pub enum UnitSystem {
     /// kg, m, s, N, rad.
     #[default]
-    #[serde(rename = "SI")]
+    #[serde(rename = "SI", alias = "si")]
     Si,
     /// The paper's system: lbf, in, s; mass in lbf·s²/in, rad.
     #[serde(rename = "lbf-in-s")]
@@ -25,6 +25,14 @@ impl UnitSystem {
         match self {
             UnitSystem::Si => 9.80665,
             UnitSystem::LbfInS => 386.088_582_677_165_4,
+        }
+    }
+    /// `SI` (or `si`) or `lbf-in-s`, as a model file or `--units` writes it.
+    pub fn parse(s: &str) -> Option<UnitSystem> {
+        match s {
+            "SI" | "si" => Some(UnitSystem::Si),
+            "lbf-in-s" => Some(UnitSystem::LbfInS),
+            _ => None,
         }
     }
     /// Name used in files and messages.

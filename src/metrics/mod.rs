@@ -192,12 +192,13 @@ pub fn axis_of_channel(name: &str) -> Option<Axis> {
 
 /// Reads a results.csv (first column `time`, header = channel names) and returns a text table of
 /// metrics per acceleration channel: those named in `channels`, or every `*.acc` channel whose
-/// component is x, y or z. `axis` overrides the axis (and so the weighting) of every channel.
-/// `unit_to_m`: the model's length unit in m.
+/// component is x, y or z. `axis` overrides the axis (and so the default weighting) of every
+/// channel, `weighting` the weighting. `unit_to_m`: the model's length unit in m.
 pub fn metrics_report(
     csv_text: &str,
     channels: Option<&[String]>,
     axis: Option<Axis>,
+    weighting: Option<Weighting>,
     unit_to_m: f64,
 ) -> Result<String, Error> {
     let usage = |m: String| Error::Usage(m);
@@ -293,14 +294,15 @@ pub fn metrics_report(
     );
     let _ = writeln!(
         out,
-        "{:<28} {:>4} {:>4} {:>11} {:>11} {:>11} {:>11} {:>7} {:>11} {:>6}",
+        "{:<28} {:>4} {:>4} {:>13} {:>13} {:>13} {:>13} {:>8} {:>13} {:>8}",
         "channel", "axis", "W", "rms", "max|a|", "a_w", "VDV", "crest", "MTVV", "Wz"
     );
     for (c, ax) in selected {
-        let m = channel_metrics(&cols[c], dt, ax, unit_to_m)?;
+        let w = weighting.unwrap_or_else(|| ax.weighting());
+        let m = channel_metrics_with(&cols[c], dt, ax, w, unit_to_m)?;
         let _ = writeln!(
             out,
-            "{:<28} {:>4} {:>4} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>7.3} {:>11.4e} {:>6.3}",
+            "{:<28} {:>4} {:>4} {:>13.6e} {:>13.6e} {:>13.6e} {:>13.6e} {:>8.5} {:>13.6e} {:>8.5}",
             header[c],
             format!("{ax:?}").to_lowercase(),
             m.weighting.name(),

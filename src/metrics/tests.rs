@@ -302,34 +302,47 @@ fn report_reads_results_csv() {
             0.0
         ));
     }
-    let rep = metrics_report(&csv, None, None, 1.0).unwrap();
+    let rep = metrics_report(&csv, None, None, None, 1.0).unwrap();
     assert!(
         rep.contains("body.z.acc") && rep.contains("body.y.acc") && !rep.contains("midspan"),
         "{rep}"
     );
     assert!(rep.contains("Wk") && rep.contains("Wd"));
     let m = channel_metrics(&z, dt, Axis::Z, 1.0).unwrap();
-    assert!(rep.contains(&format!("{:.4e}", m.a_w)), "{rep}");
+    // At least 6 significant digits: enough to check a figure against another program's.
+    assert!(rep.contains(&format!("{:.6e}", m.a_w)), "{rep}");
     // Explicit channel with an override, and errors.
     let only = metrics_report(
         &csv,
         Some(&["span.midspan_acc".to_string()]),
         Some(Axis::Z),
+        None,
         1.0,
     )
     .unwrap();
     assert!(only.contains("midspan"));
-    assert!(metrics_report(&csv, Some(&["nope".to_string()]), None, 1.0)
-        .unwrap_err()
-        .to_string()
-        .contains("nope"));
-    assert!(metrics_report(&csv, Some(&["span.midspan_acc".to_string()]), None, 1.0).is_err());
-    assert!(metrics_report("t,a.z.acc\n0,1\n1,2\n", None, None, 1.0)
-        .unwrap_err()
-        .to_string()
-        .contains("time"));
     assert!(
-        metrics_report("time,a.z.acc\n0,1\n1,2\n3,2\n", None, None, 1.0)
+        metrics_report(&csv, Some(&["nope".to_string()]), None, None, 1.0)
+            .unwrap_err()
+            .to_string()
+            .contains("nope")
+    );
+    assert!(metrics_report(
+        &csv,
+        Some(&["span.midspan_acc".to_string()]),
+        None,
+        None,
+        1.0
+    )
+    .is_err());
+    assert!(
+        metrics_report("t,a.z.acc\n0,1\n1,2\n", None, None, None, 1.0)
+            .unwrap_err()
+            .to_string()
+            .contains("time")
+    );
+    assert!(
+        metrics_report("time,a.z.acc\n0,1\n1,2\n3,2\n", None, None, None, 1.0)
             .unwrap_err()
             .to_string()
             .contains("uniform")
@@ -344,4 +357,37 @@ fn filter_rejects_too_slow_sampling_and_drops_only_the_band_limit() {
     // 4 Hz sampling cannot realize Wk's 12.5 Hz transition.
     assert!(WeightingFilter::new(Weighting::Wk, 0.25).is_err());
     assert!(WeightingFilter::new(Weighting::Wk, 0.0).is_err());
+}
+
+/// `--weighting`: the report's a_w of a sinusoid A sin(2π f t) under each ISO 2631-1 weighting is
+/// |W(f)| A/√2, W the analog weighting (whose magnitude the Table 3 tests above tie to the
+/// standard), whatever the channel's axis would choose.
+#[test]
+fn report_weighting_override_matches_the_analog_weighting_of_a_sinusoid() {
+    for (w, f, dt, n) in [
+        (Weighting::Wk, 4.0, 1e-3, 200_000),
+        (Weighting::Wd, 4.0, 1e-3, 200_000),
+        (Weighting::Wc, 4.0, 1e-3, 200_000),
+        (Weighting::We, 4.0, 1e-3, 200_000),
+        (Weighting::Wj, 4.0, 1e-3, 200_000),
+        (Weighting::Wf, 0.25, 1e-2, 200_000),
+    ] {
+        let amp = 0.7;
+        let mut csv = String::from("time,body.y.acc\n");
+        for i in 0..n {
+            let t = i as f64 * dt;
+            csv.push_str(&format!("{t},{}\n", amp * (2.0 * PI * f * t).sin()));
+        }
+        let rep = metrics_report(&csv, None, None, Some(w), 1.0).unwrap();
+        let row = rep.lines().find(|l| l.starts_with("body.y.acc")).unwrap();
+        let cells: Vec<&str> = row.split_whitespace().collect();
+        assert_eq!(cells[2], w.name(), "{rep}");
+        let a_w: f64 = cells[5].parse().unwrap();
+        let expect = w.magnitude(f) * amp / 2f64.sqrt();
+        assert!(
+            (a_w / expect - 1.0).abs() < 2e-3,
+            "{}: a_w {a_w} vs |W(f)| A/sqrt 2 = {expect}",
+            w.name()
+        );
+    }
 }
