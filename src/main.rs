@@ -682,7 +682,15 @@ fn summary(
         "integrator {} (order {}), step {}, t = {} .. {}, {} steps, {} evaluations, {} restarts at events; {:.3} s wall ({:.3} s per simulated second)",
         sim.integrator().name(),
         sim.integrator().order(),
-        o.step,
+        if sim.step_used() < o.step {
+            format!(
+                "{} (options.step {} capped at the output interval)",
+                sim.step_used(),
+                o.step
+            )
+        } else {
+            o.step.to_string()
+        },
         o.start_time,
         o.end_time,
         stats.steps,
@@ -747,17 +755,7 @@ fn write_plots(
 ) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     let plots = &sim.model().outputs.plots;
-    for ((k, p), name) in plots.iter().enumerate().zip(names) {
-        for c in &p.channels {
-            if !rec.names.contains(c) {
-                return Err(guideway::ModelError::new(
-                    sim.file(),
-                    format!("$.outputs.plots[{k}].channels"),
-                    format!("channel \"{c}\" is not among the output channels"),
-                )
-                .into());
-            }
-        }
+    for (p, name) in plots.iter().zip(names) {
         let path = out.join(name);
         let ylabel = units_label(sim, &p.channels);
         guideway::output::plot::plot_channels(

@@ -192,7 +192,45 @@ impl Simulation {
         Simulation::from_value(source, model, base_dir, file_label)
     }
 
-    fn from_value(source: Value, model: Model, base_dir: &Path, file: &str) -> Result<Simulation> {
+    fn from_value(
+        source: Value,
+        mut model: Model,
+        base_dir: &Path,
+        file: &str,
+    ) -> Result<Simulation> {
+        // A restart continues at the state file's time (started at 0, a car saved past a bump
+        // would meet it again): an explicit start_time must agree with it.
+        if let Initial::File { file: state } = &model.initial {
+            let saved = read_state_file(base_dir, state, file)?;
+            let given = source
+                .pointer("/options/start_time")
+                .and_then(Value::as_f64);
+            match given {
+                Some(t0) if t0 != saved.time => {
+                    return Err(ModelError::new(
+                        file,
+                        "$.options.start_time",
+                        format!(
+                            "{t0:e} differs from the time of the state file \"{state}\" ({:e}): remove start_time (a restart starts at the state's time) or set it to that time",
+                            saved.time
+                        ),
+                    )
+                    .into())
+                }
+                _ => model.options.start_time = saved.time,
+            }
+            if model.options.end_time <= saved.time {
+                return Err(ModelError::new(
+                    file,
+                    "$.options.end_time",
+                    format!(
+                        "must be > the state file's time ({:e}), got {:e}",
+                        saved.time, model.options.end_time
+                    ),
+                )
+                .into());
+            }
+        }
         let sys = System::build(&model, base_dir, file)?;
         let Meters {
             meters,
@@ -206,6 +244,22 @@ impl Simulation {
             file,
             "$.outputs.channels",
         )?;
+        // Plots draw recorded channels only: an unknown name is a model error here, so that
+        // `check` (which builds the simulation without running it) reports it too.
+        for (k, p) in model.outputs.plots.iter().enumerate() {
+            for (j, c) in p.channels.iter().enumerate() {
+                if !channels.iter().any(|ch| &ch.name == c) {
+                    return Err(ModelError::new(
+                        file,
+                        format!("$.outputs.plots[{k}].channels[{j}]"),
+                        format!(
+                            "channel \"{c}\" is not among the output channels ($.outputs.channels)"
+                        ),
+                    )
+                    .into());
+                }
+            }
+        }
         let fmi = model.fmi.clone().unwrap_or_default();
         let fmi_outputs = match &fmi.outputs {
             Some(names) => {
@@ -447,10 +501,18 @@ impl Simulation {
         let Some(w) = self.highest_frequency() else {
             return;
         };
-        let h = self.model.options.step;
+        let h = self.step_used();
         if w * h > limit {
+            let what = if h < self.model.options.step {
+                format!(
+                    "$.options.step = {}, capped at the output interval $.outputs.interval = {h}",
+                    self.model.options.step
+                )
+            } else {
+                format!("$.options.step = {h}")
+            };
             self.sys.warnings.push(format!(
-                "$.options.step = {h}: beyond the stability limit of {} for the highest mode ({:.1} Hz): omega h = {:.2} > {:.3}; use a step below {:.3e} s or an implicit method (newmark, generalized_alpha, trapezoid)",
+                "{what}: beyond the stability limit of {} for the highest mode ({:.1} Hz): omega h = {:.2} > {:.3}; use a step below {:.3e} s or an implicit method (newmark, generalized_alpha, trapezoid)",
                 self.integ.name(),
                 w / (2.0 * std::f64::consts::PI),
                 w * h,
@@ -565,6 +627,11 @@ impl Simulation {
             .interval
             .unwrap_or(self.model.options.step)
     }
+    /// The largest step a run takes: `options.step`, or the output interval when that is
+    /// shorter (every step ends on a sampling point).
+    pub fn step_used(&self) -> f64 {
+        self.model.options.step.min(self.output_interval())
+    }
     /// Data files the model references, relative to the model file's directory.
     pub fn data_files(&self) -> Vec<PathBuf> {
         let mut out = Vec::new();
@@ -653,7 +720,11 @@ impl Simulation {
             crate::model::path::set_number(&mut src, &p.path, v)
                 .map_err(|e| ModelError::new(&self.file, "$.fmi.parameters", e))?;
         }
-        let model = model_from_value(&src, &self.file)?;
+        let mut model = model_from_value(&src, &self.file)?;
+        if matches!(model.initial, Initial::File { .. }) {
+            // The restart time read from the state file at load.
+            model.options.start_time = self.model.options.start_time;
+        }
         let mut sys = System::build(&model, &self.base_dir, &self.file)?;
         if sys.nfree() != self.sys.nfree() {
             return Err(Error::Usage(
@@ -827,21 +898,7 @@ impl Simulation {
             }
             Initial::Static => self.static_equilibrium()?,
             Initial::File { file } => {
-                let path = self.base_dir.join(&file);
-                let text = std::fs::read_to_string(&path).map_err(|e| {
-                    ModelError::new(
-                        &self.file,
-                        "$.initial.file",
-                        format!("cannot read state file \"{}\": {e}", path.display()),
-                    )
-                })?;
-                let saved: SavedState = serde_json::from_str(&text).map_err(|e| {
-                    ModelError::new(
-                        &self.file,
-                        "$.initial.file",
-                        format!("\"{}\" is not a state file: {e}", path.display()),
-                    )
-                })?;
+                let saved = read_state_file(&self.base_dir, &file, &self.file)?;
                 for (name, &(q, v)) in &saved.dofs {
                     let j = self.sys.dofs.lookup(name).and_then(|i| self.sys.free_index(i)).ok_or_else(|| {
                         ModelError::new(&self.file, "$.initial.file", format!("state file names \"{name}\", not an independent DOF of this model"))
@@ -1130,6 +1187,30 @@ impl Simulation {
         }
         Ok(rec)
     }
+}
+
+/// Reads the state file `name` (relative to `base_dir`) that `$.initial.file` of `model_file`
+/// names.
+fn read_state_file(
+    base_dir: &Path,
+    name: &str,
+    model_file: &str,
+) -> std::result::Result<SavedState, ModelError> {
+    let path = base_dir.join(name);
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        ModelError::new(
+            model_file,
+            "$.initial.file",
+            format!("cannot read state file \"{}\": {e}", path.display()),
+        )
+    })?;
+    serde_json::from_str(&text).map_err(|e| {
+        ModelError::new(
+            model_file,
+            "$.initial.file",
+            format!("\"{}\" is not a state file: {e}", path.display()),
+        )
+    })
 }
 
 /// A state file: the independent DOFs by name, (displacement, velocity).

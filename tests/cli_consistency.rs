@@ -148,3 +148,205 @@ fn iso_transition(f: f64, f1: f64, f2: f64, f3: f64, f4: f64, q4: f64) -> f64 {
     let trans = (1.0 + (w / w3).powi(2)).sqrt() * w4 * w4 / den(w4, w, q4);
     high * low * trans
 }
+
+fn write_model(dir: &Path, name: &str, m: &serde_json::Value) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, serde_json::to_string_pretty(m).unwrap()).unwrap();
+    p
+}
+
+#[test]
+fn check_rejects_a_plot_of_an_unknown_channel_as_simulate_does() {
+    let dir = tmp("check");
+    let text = std::fs::read_to_string(example("problem3_flywheel_bump.json")).unwrap();
+    let mut m: serde_json::Value = serde_json::from_str(&text).unwrap();
+    m["outputs"]["plots"][0]["channels"][1] = serde_json::json!("body.nope");
+    let p = write_model(&dir, "bad_plot.json", &m);
+    for args in [
+        vec!["check", p.to_str().unwrap()],
+        vec![
+            "simulate",
+            p.to_str().unwrap(),
+            "--out",
+            dir.join("o").to_str().unwrap(),
+            "--quiet",
+        ],
+    ] {
+        let o = run(&args);
+        assert!(!o.status.success(), "{} passed", args[0]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("bad_plot.json")
+                && err.contains("$.outputs.plots[0].channels[1]")
+                && err.contains("body.nope"),
+            "{}: {err}",
+            args[0]
+        );
+    }
+    // simulate stops before it runs: no results of a model that check refuses.
+    assert!(!dir.join("o/results.csv").exists());
+}
+
+/// Problem 3 (the bump) saved at t = 1 s and restarted from the state file without a start time
+/// continues at t = 1 s and ends where the uninterrupted run ends; before, it restarted at t = 0
+/// and met the bump again.
+#[test]
+fn restart_takes_its_time_from_the_state_file() {
+    let dir = tmp("restart");
+    let text = std::fs::read_to_string(example("problem3_flywheel_bump.json")).unwrap();
+    let mut m: serde_json::Value = serde_json::from_str(&text).unwrap();
+    m["outputs"]["plots"] = serde_json::json!([]);
+    m["options"]["end_time"] = serde_json::json!(1.0);
+    let first = write_model(&dir, "first.json", &m);
+    let state = dir.join("state.json");
+    ok(&run(&[
+        "simulate",
+        first.to_str().unwrap(),
+        "--out",
+        dir.join("a").to_str().unwrap(),
+        "--quiet",
+        "--save-state",
+        state.to_str().unwrap(),
+    ]));
+    m["options"]["end_time"] = serde_json::json!(1.5);
+    let full = write_model(&dir, "full.json", &m);
+    ok(&run(&[
+        "simulate",
+        full.to_str().unwrap(),
+        "--out",
+        dir.join("c").to_str().unwrap(),
+        "--quiet",
+    ]));
+    m["initial"] = serde_json::json!({"type": "file", "file": "state.json"});
+    let second = write_model(&dir, "second.json", &m);
+    ok(&run(&[
+        "simulate",
+        second.to_str().unwrap(),
+        "--out",
+        dir.join("b").to_str().unwrap(),
+        "--quiet",
+    ]));
+    let read =
+        |p: PathBuf| guideway::output::csv::read_csv(&std::fs::read_to_string(p).unwrap()).unwrap();
+    let (b, c) = (
+        read(dir.join("b/results.csv")),
+        read(dir.join("c/results.csv")),
+    );
+    assert_eq!(b.time[0], 1.0);
+    assert_eq!(*b.time.last().unwrap(), 1.5);
+    // RK4 is a one-step method: from the same state it takes the same steps; only the sampling
+    // times differ in the last bit (1 + k dt against k dt).
+    let (lb, lc) = (b.values.last().unwrap(), c.values.last().unwrap());
+    for (j, n) in b.names.iter().enumerate() {
+        let scale = c
+            .column(n)
+            .unwrap()
+            .iter()
+            .fold(1e-30f64, |m, v| m.max(v.abs()));
+        assert!(
+            (lb[j] - lc[j]).abs() <= 1e-9 * scale,
+            "{n} at 1.5 s: restarted {:e}, uninterrupted {:e}",
+            lb[j],
+            lc[j]
+        );
+    }
+    // An explicit start time that contradicts the state file is refused, naming both.
+    m["options"]["start_time"] = serde_json::json!(0.0);
+    let wrong = write_model(&dir, "wrong.json", &m);
+    let o = run(&["check", wrong.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("$.options.start_time") && err.contains("0e0") && err.contains("1e0"),
+        "{err}"
+    );
+    m["options"]["start_time"] = serde_json::json!(1.0);
+    ok(&run(&[
+        "check",
+        write_model(&dir, "right.json", &m).to_str().unwrap(),
+    ]));
+}
+
+/// A 50 Hz oscillator: RK4 is stable for w h < 2.83, so h = 1e-2 (w h = 3.14) is beyond. With
+/// an output interval of 1e-3 every step is capped at 1e-3: no warning, and the summary says so.
+#[test]
+fn stability_warning_judges_the_step_actually_used() {
+    let dir = tmp("step");
+    let model = |interval: f64| {
+        serde_json::json!({
+            "units": "SI",
+            "nodes": [{"name": "body", "components": ["z"]}],
+            "elements": [{"type": "mass", "name": "mb", "node": "body", "mass": 1.0},
+                         {"type": "spring", "name": "s", "a": {"node": "body"}, "direction": "z",
+                          "k": (2.0 * std::f64::consts::PI * 50.0f64).powi(2)}],
+            "initial": {"type": "values", "displacements": {"body.z": 1e-3}},
+            "options": {"integrator": {"method": "rk4"}, "step": 1e-2, "end_time": 1.0},
+            "outputs": {"interval": interval, "channels": ["body.z"]}
+        })
+    };
+    let capped = write_model(&dir, "capped.json", &model(1e-3));
+    let o = run(&[
+        "simulate",
+        capped.to_str().unwrap(),
+        "--out",
+        dir.join("a").to_str().unwrap(),
+        "--quiet",
+    ]);
+    let out = ok(&o);
+    assert!(
+        !String::from_utf8_lossy(&o.stderr).contains("stability"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        out.contains("step 0.001 (options.step 0.01 capped at the output interval)"),
+        "{out}"
+    );
+    // The run is the 1 ms run: 1000 steps, and the amplitude kept (not blown up).
+    assert!(out.contains(" 1000 steps"), "{out}");
+    let beyond = write_model(&dir, "beyond.json", &model(1e-2));
+    let o = run(&["check", beyond.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("warning") && err.contains("$.options.step = 0.01") && err.contains("2.828"),
+        "{err}"
+    );
+}
+
+/// `options.gravity` as a number is g: a mass on a spring settles at -m g / k with g = 9.81;
+/// `true` is standard gravity, 9.80665.
+#[test]
+fn gravity_may_be_given_as_a_value() {
+    let (m, k) = (250.0, 4.0e4);
+    let model = |g: serde_json::Value| {
+        serde_json::json!({
+            "units": "SI",
+            "nodes": [{"name": "body", "components": ["z"]}],
+            "elements": [{"type": "mass", "name": "mb", "node": "body", "mass": m},
+                         {"type": "spring", "name": "s", "a": {"node": "body"}, "direction": "z", "k": k}],
+            "initial": {"type": "static"},
+            "options": {"step": 1e-3, "end_time": 0.01, "gravity": g},
+            "outputs": {"channels": ["body.z"]}
+        })
+    };
+    let settle = |g: serde_json::Value| {
+        let mut s =
+            guideway::Simulation::from_json_str(&model(g).to_string(), Path::new("."), "g.json")
+                .unwrap();
+        s.initialize(0.0).unwrap();
+        s.sample().unwrap()[0]
+    };
+    let z = settle(serde_json::json!(9.81));
+    assert!((z / (-m * 9.81 / k) - 1.0).abs() < 1e-9, "{z}");
+    let z = settle(serde_json::json!(true));
+    assert!((z / (-m * 9.80665 / k) - 1.0).abs() < 1e-9, "{z}");
+    assert_eq!(settle(serde_json::json!(false)), 0.0);
+    let e = guideway::Simulation::from_json_str(
+        &model(serde_json::json!(-1.0)).to_string(),
+        Path::new("."),
+        "g.json",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("$.options.gravity") && e.contains("-1e0"), "{e}");
+}

@@ -267,12 +267,41 @@ pub struct Options {
     /// Forward speed of the vehicle frame (length unit/s). Default 0.
     #[serde(default)]
     pub speed: f64,
-    /// Gravity along -z on every mass. Default false.
+    /// Gravity along -z on every mass: `true` (standard gravity, 9.80665 m/s² or
+    /// 386.0885827 in/s²), `false`, or g itself in the model's length unit per s² (e.g. 9.81).
+    /// Default false.
     #[serde(default)]
-    pub gravity: bool,
+    pub gravity: Gravity,
     /// |q| beyond this is reported as divergence. Default 1e6 (length units or rad).
     #[serde(default = "default_limit")]
     pub divergence_limit: f64,
+}
+
+/// `options.gravity`: on (standard g), off, or a value of g.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(untagged)]
+pub enum Gravity {
+    /// `true`: standard gravity of the unit system; `false`: none.
+    On(bool),
+    /// g in the model's length unit per s².
+    Value(f64),
+}
+
+impl Default for Gravity {
+    fn default() -> Self {
+        Gravity::On(false)
+    }
+}
+
+impl Gravity {
+    /// The acceleration of gravity (0 when off) in `units`.
+    pub fn value(self, units: crate::units::UnitSystem) -> f64 {
+        match self {
+            Gravity::On(true) => units.gravity(),
+            Gravity::On(false) => 0.0,
+            Gravity::Value(g) => g,
+        }
+    }
 }
 
 fn default_step() -> f64 {
@@ -293,7 +322,7 @@ impl Default for Options {
             start_time: 0.0,
             end_time: default_end(),
             speed: 0.0,
-            gravity: false,
+            gravity: Gravity::default(),
             divergence_limit: default_limit(),
         }
     }

@@ -21,6 +21,15 @@ pub fn validate(m: &Model, file: &str) -> Result<(), ModelError> {
         ));
     }
     pos("$.options.divergence_limit", o.divergence_limit)?;
+    if let super::Gravity::Value(g) = o.gravity {
+        if !g.is_finite() || g < 0.0 {
+            return Err(ModelError::new(
+                file,
+                "$.options.gravity",
+                format!("true, false or g >= 0 (length unit/s2), got {g:e}"),
+            ));
+        }
+    }
     o.integrator
         .check()
         .map_err(|e| ModelError::new(file, "$.options.integrator", e))?;

@@ -554,11 +554,7 @@ impl System {
 
         let mut sys = System {
             units: model.units,
-            gravity: if opt.gravity {
-                model.units.gravity()
-            } else {
-                0.0
-            },
+            gravity: opt.gravity.value(model.units),
             dofs,
             elements,
             free,
