@@ -151,14 +151,24 @@ enum Cmd {
     },
     /// Plot channels of one or more results.csv files against time into an SVG.
     Plot {
-        /// results.csv files (channels of each are labelled FILE:channel when several are given).
+        /// results.csv files (with several, each curve is labelled `RUN: channel`, RUN the
+        /// file's folder name, or its stem when it is not called results.csv).
         results: Vec<PathBuf>,
         #[arg(long = "channel", short = 'c', required = true)]
         channels: Vec<String>,
         #[arg(long, short)]
         out: PathBuf,
-        #[arg(long, default_value = "")]
-        title: String,
+        /// Default: the channels (and runs) plotted.
+        #[arg(long)]
+        title: Option<String>,
+        /// Plot each channel's change from its first sample (motion about static equilibrium
+        /// when the run starts there).
+        #[arg(long)]
+        relative: bool,
+        /// Add a panel with the difference of each curve from the first run's (two or more
+        /// runs).
+        #[arg(long)]
+        difference: bool,
     },
     /// Ride comfort and other metrics of acceleration channels in a results.csv: rms, max,
     /// ISO 2631-1 weighted rms a_w (Wk vertical, Wd horizontal), VDV, crest factor, MTVV,
@@ -494,41 +504,9 @@ fn run(cli: Cli) -> Result<()> {
             channels,
             out,
             title,
-        } => {
-            let mut recs = Vec::new();
-            for r in &results {
-                let text = std::fs::read_to_string(r).map_err(|e| Error::io(r, e))?;
-                recs.push((
-                    r,
-                    guideway::output::csv::read_csv(&text).map_err(|e| Error::io(r, e))?,
-                ));
-            }
-            let mut series = Vec::new();
-            for (path, rec) in &recs {
-                for c in &channels {
-                    let y = rec
-                        .column(c)
-                        .ok_or_else(|| Error::io(path.as_path(), format!("no channel \"{c}\"")))?;
-                    let label = if recs.len() > 1 {
-                        format!("{}:{c}", path.display())
-                    } else {
-                        c.clone()
-                    };
-                    series.push(guideway::output::plot::Series {
-                        label,
-                        x: &rec.time,
-                        y,
-                    });
-                }
-            }
-            refuse_overwrite(
-                &out,
-                results.iter().map(|r| ("one of its results", r.as_path())),
-            )?;
-            guideway::output::plot::plot_xy(&out, &title, "time [s]", "", &series, None)?;
-            outln!("wrote {}", out.display());
-            Ok(())
-        }
+            relative,
+            difference,
+        } => plot_runs(&results, &channels, &out, title, relative, difference),
         Cmd::Schema => {
             outln!(
                 "{}",
@@ -758,13 +736,17 @@ fn write_plots(
     for (p, name) in plots.iter().zip(names) {
         let path = out.join(name);
         let ylabel = units_label(sim, &p.channels);
+        let reference = match sim.model().initial {
+            guideway::model::Initial::Static => "static equilibrium".to_string(),
+            _ => format!("the value at t = {}", sim.model().options.start_time),
+        };
         guideway::output::plot::plot_channels(
             &path,
             &p.title,
             rec,
             &p.channels,
             &ylabel,
-            p.relative,
+            p.relative.then_some(reference.as_str()),
         )?;
         written.push(path);
     }
@@ -772,7 +754,7 @@ fn write_plots(
         let chans: Vec<String> = rec.names.iter().take(4).cloned().collect();
         let path = out.join(&names[0]);
         let ylabel = units_label(sim, &chans);
-        guideway::output::plot::plot_channels(&path, sim.title(), rec, &chans, &ylabel, false)?;
+        guideway::output::plot::plot_channels(&path, sim.title(), rec, &chans, &ylabel, None)?;
         written.push(path);
     }
     Ok(written)
@@ -840,6 +822,161 @@ fn results_units(
             side.display()
         ))),
     }
+}
+
+/// A short name of a run: the folder of a `results.csv`, else the file's stem; the whole path
+/// when that does not tell the runs apart.
+fn run_names(results: &[PathBuf]) -> Vec<String> {
+    let short: Vec<String> = results
+        .iter()
+        .map(|r| {
+            let stem = r
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            if stem == "results" {
+                r.parent()
+                    .and_then(|p| p.file_name())
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or(stem)
+            } else {
+                stem
+            }
+        })
+        .collect();
+    let distinct = short.iter().collect::<std::collections::HashSet<_>>().len() == short.len();
+    if distinct {
+        short
+    } else {
+        results.iter().map(|r| r.display().to_string()).collect()
+    }
+}
+
+/// `guideway plot`.
+fn plot_runs(
+    results: &[PathBuf],
+    channels: &[String],
+    out: &Path,
+    title: Option<String>,
+    relative: bool,
+    difference: bool,
+) -> Result<()> {
+    use guideway::output::plot::{plot_panels, Panel, Series};
+    if results.is_empty() {
+        return Err(Error::Usage("plot: give at least one results.csv".into()));
+    }
+    if difference && results.len() < 2 {
+        return Err(Error::Usage(
+            "plot --difference: give two or more results.csv files".into(),
+        ));
+    }
+    let mut recs = Vec::new();
+    let mut units: Vec<String> = Vec::new();
+    for r in results {
+        let text = std::fs::read_to_string(r).map_err(|e| Error::io(r, e))?;
+        let rec = guideway::output::csv::read_csv(&text).map_err(|e| Error::io(r, e))?;
+        if let Some(m) = guideway::output::meta::read_meta(r)? {
+            for c in channels {
+                if let Some(u) = m.channels.get(c) {
+                    if !units.contains(u) {
+                        units.push(u.clone());
+                    }
+                }
+            }
+        }
+        recs.push(rec);
+    }
+    let names = run_names(results);
+    let several = recs.len() > 1;
+    let mut series = Vec::new();
+    let mut columns = Vec::new();
+    for ((path, rec), run) in results.iter().zip(&recs).zip(&names) {
+        let mut cols = Vec::new();
+        for c in channels {
+            let mut y = rec
+                .column(c)
+                .ok_or_else(|| Error::io(path.as_path(), format!("no channel \"{c}\"")))?;
+            if relative {
+                let y0 = y.first().copied().unwrap_or(0.0);
+                y.iter_mut().for_each(|v| *v -= y0);
+            }
+            let label = if several {
+                format!("{run}: {c}")
+            } else {
+                c.clone()
+            };
+            cols.push(y.clone());
+            series.push(Series {
+                label,
+                x: &rec.time,
+                y,
+            });
+        }
+        columns.push(cols);
+    }
+    let unit = if units.is_empty() {
+        String::new()
+    } else {
+        format!(" [{}]", units.join(", "))
+    };
+    let ylabel = if relative {
+        format!("change from the first sample{unit}")
+    } else {
+        unit.trim_start().to_string()
+    };
+    let title = title.unwrap_or_else(|| {
+        let what = channels.join(", ");
+        if several {
+            format!("{what}: {}", names.join(" vs "))
+        } else {
+            what
+        }
+    });
+    let mut diffs = Vec::new();
+    if difference {
+        for (k, (rec, run)) in recs.iter().zip(&names).enumerate().skip(1) {
+            if rec.time != recs[0].time {
+                return Err(Error::io(
+                    results[k].as_path(),
+                    format!(
+                        "plot --difference: its times differ from those of {}",
+                        names[0]
+                    ),
+                ));
+            }
+            for (j, c) in channels.iter().enumerate() {
+                let d: Vec<f64> = columns[k][j]
+                    .iter()
+                    .zip(&columns[0][j])
+                    .map(|(a, b)| a - b)
+                    .collect();
+                diffs.push(Series {
+                    label: format!("{run} - {}: {c}", names[0]),
+                    x: &rec.time,
+                    y: d,
+                });
+            }
+        }
+    }
+    let mut panels = vec![Panel {
+        ylabel,
+        series: &series,
+        hline: None,
+    }];
+    if difference {
+        panels.push(Panel {
+            ylabel: format!("difference{unit}"),
+            series: &diffs,
+            hline: None,
+        });
+    }
+    refuse_overwrite(
+        out,
+        results.iter().map(|r| ("one of its results", r.as_path())),
+    )?;
+    plot_panels(out, &title, "time [s]", &panels)?;
+    outln!("wrote {}", out.display());
+    Ok(())
 }
 
 /// `X=Y` -> (X, Y), for the `ssp` options.

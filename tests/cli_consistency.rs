@@ -320,7 +320,7 @@ fn gravity_may_be_given_as_a_value() {
     let (m, k) = (250.0, 4.0e4);
     let model = |g: serde_json::Value| {
         serde_json::json!({
-            "units": "SI",
+            "units": "si",
             "nodes": [{"name": "body", "components": ["z"]}],
             "elements": [{"type": "mass", "name": "mb", "node": "body", "mass": m},
                          {"type": "spring", "name": "s", "a": {"node": "body"}, "direction": "z", "k": k}],
@@ -349,4 +349,62 @@ fn gravity_may_be_given_as_a_value() {
     .unwrap_err()
     .to_string();
     assert!(e.contains("$.options.gravity") && e.contains("-1e0"), "{e}");
+}
+
+/// `guideway plot` over two runs: curves labelled by run folder (not the full path), a default
+/// title, the channel's unit from results.meta.json, `--relative` and a `--difference` panel.
+#[test]
+fn plot_labels_runs_by_folder_and_draws_their_difference() {
+    let dir = tmp("plot");
+    let text = std::fs::read_to_string(example("problem3_flywheel_bump.json")).unwrap();
+    let mut m: serde_json::Value = serde_json::from_str(&text).unwrap();
+    m["outputs"]["plots"] = serde_json::json!([]);
+    m["options"]["end_time"] = serde_json::json!(0.5);
+    let spin = write_model(&dir, "spin.json", &m);
+    let i = m["elements"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|e| e["type"] == "rotor")
+        .unwrap();
+    m["elements"][i]["spin_rpm"] = serde_json::json!(0.0);
+    let rest = write_model(&dir, "rest.json", &m);
+    for (model, run) in [(&spin, "spinning"), (&rest, "at_rest")] {
+        ok(&run_(&[
+            "simulate",
+            model.to_str().unwrap(),
+            "--out",
+            dir.join(run).to_str().unwrap(),
+            "--quiet",
+        ]));
+    }
+    let svg = dir.join("pitch.svg");
+    ok(&run_(&[
+        "plot",
+        dir.join("spinning/results.csv").to_str().unwrap(),
+        dir.join("at_rest/results.csv").to_str().unwrap(),
+        "-c",
+        "body.ry",
+        "--relative",
+        "--difference",
+        "-o",
+        svg.to_str().unwrap(),
+    ]));
+    let s = std::fs::read_to_string(&svg).unwrap();
+    let dirname = dir.to_str().unwrap();
+    assert!(!s.contains(dirname), "full paths in the plot");
+    for want in [
+        "body.ry: spinning vs at_rest",
+        "spinning: body.ry",
+        "at_rest: body.ry",
+        "at_rest - spinning: body.ry",
+        "change from the first sample [rad]",
+        "difference [rad]",
+    ] {
+        assert!(s.contains(want), "no \"{want}\" in the plot");
+    }
+}
+
+fn run_(args: &[&str]) -> Output {
+    run(args)
 }
