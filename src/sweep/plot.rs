@@ -7,7 +7,7 @@ use super::report::percentile;
 use super::{Case, SweepSpec};
 use crate::error::{Error, Result};
 use crate::output::csv::write_atomic;
-use crate::output::plot::PALETTE;
+use crate::output::plot::{draw_legend, legend_height, LegendEntry, PALETTE};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::collections::BTreeMap;
@@ -148,11 +148,15 @@ pub fn write_plots(spec: &SweepSpec, cases: &[Case], entries: &[&Entry]) -> Resu
         let path = spec
             .out
             .join(format!("metric{}_{}.svg", k + 1, slug(&m.text)));
+        let ylabel = match metric_unit(spec, m) {
+            Some(u) => format!("{} [{u}]", m.text),
+            None => m.text.clone(),
+        };
         draw_lines(
             &path,
             &title,
             &xlabel,
-            &m.text,
+            &ylabel,
             &lines,
             &limits,
             &spec.plot.marks,
@@ -196,6 +200,24 @@ pub fn write_plots(spec: &SweepSpec, cases: &[Case], entries: &[&Entry]) -> Resu
         }
     }
     Ok(files)
+}
+
+/// The unit of a metric's values: the channel's in the model's unit system (aw in m/s2, wz
+/// none), or `None` when the model cannot tell.
+fn metric_unit(spec: &SweepSpec, m: &super::metric::Metric) -> Option<String> {
+    match m.func.as_str() {
+        "aw" => return Some("m/s2".into()),
+        "wz" => return None,
+        _ => {}
+    }
+    let sim = crate::Simulation::from_json_str(&spec.model_text, &spec.base_dir, &spec.model_label)
+        .ok()?;
+    let c = sim.channels().iter().find(|c| c.name == m.channel)?;
+    Some(
+        crate::units::unit_of(sim.units(), c.quantity)
+            .name
+            .to_string(),
+    )
 }
 
 /// f64 -> u64 preserving order (for map keys).
@@ -265,18 +287,65 @@ fn draw_lines(
 ) -> Result<()> {
     let err = |e: &dyn std::fmt::Display| Error::io(path, format!("cannot draw plot: {e}"));
     let (x0, x1, y0, y1) = bounds(lines, limits);
+    let mut entries: Vec<LegendEntry> = lines
+        .iter()
+        .map(|l| LegendEntry {
+            label: l.label.clone(),
+            color: l.color,
+            width: l.width,
+            dashed: false,
+        })
+        .collect();
+    // Dashed, so that it never reads as one of the lines (the palette has a red too).
+    let red = RGBColor(200, 0, 0);
+    for &h in limits {
+        entries.push(LegendEntry {
+            label: format!("limit {h}"),
+            color: red,
+            width: 3,
+            dashed: true,
+        });
+    }
+    const W: u32 = 1100;
+    const CHART_H: u32 = 620;
+    // Mark labels sit in rows above the plotting area, as many as it takes for none to overlap.
+    let rows = mark_rows(marks, x0, x1, W);
+    let nrows = rows.iter().copied().max().map_or(0, |r| r + 1) as u32;
+    let marks_h = 14 * nrows;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (1100, 620)).into_drawing_area();
-        let mut chart = crate::output::plot::chart(&root, title, x0..x1, y0..y1, xlabel, ylabel)
+        let root = SVGBackend::with_string(
+            &mut svg,
+            (W, CHART_H + marks_h + legend_height(&entries, W)),
+        )
+        .into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        let (top, strip) = root.split_vertically(CHART_H + marks_h);
+        let (label_band, plot_area) = if marks_h > 0 {
+            let (a, b) = top.split_vertically(marks_h + 40);
+            // The title stays above the labels: draw it in the band, chart below.
+            a.draw(&Text::new(
+                title.to_string(),
+                (W as i32 / 2, 8),
+                ("sans-serif", 22)
+                    .into_font()
+                    .into_text_style(&a)
+                    .pos(Pos::new(HPos::Center, VPos::Top)),
+            ))
             .map_err(|e| err(&e))?;
+            (Some(a), b)
+        } else {
+            (None, top.clone())
+        };
+        let chart_title = if label_band.is_some() { "" } else { title };
+        let mut chart =
+            crate::output::plot::chart(&plot_area, chart_title, x0..x1, y0..y1, xlabel, ylabel)
+                .map_err(|e| err(&e))?;
         let grey = RGBColor(150, 150, 150);
         for (k, (x, label)) in marks.iter().enumerate() {
             if *x < x0 || *x > x1 {
                 continue;
             }
-            // Labels of neighbouring marks are staggered in three rows so that they stay legible.
-            let ylab = y1 - (k % 3) as f64 * 0.035 * (y1 - y0);
             chart
                 .draw_series(DashedLineSeries::new(
                     vec![(*x, y0), (*x, y1)],
@@ -285,32 +354,28 @@ fn draw_lines(
                     grey.stroke_width(1),
                 ))
                 .map_err(|e| err(&e))?;
-            if !label.is_empty() {
-                chart
-                    .draw_series(std::iter::once(Text::new(
-                        label.clone(),
-                        (*x, ylab),
-                        ("sans-serif", 11).into_font().color(&RGBColor(90, 90, 90)),
-                    )))
-                    .map_err(|e| err(&e))?;
+            if let (Some(band), false) = (&label_band, label.is_empty()) {
+                let (px, _) = chart.backend_coord(&(*x, y1));
+                let py = 40 + 14 * rows[k] as i32;
+                band.draw(&Text::new(
+                    label.clone(),
+                    (px, py),
+                    ("sans-serif", 11)
+                        .into_font()
+                        .color(&RGBColor(90, 90, 90))
+                        .pos(Pos::new(HPos::Center, VPos::Top)),
+                ))
+                .map_err(|e| err(&e))?;
             }
         }
         for l in lines {
-            let c = l.color;
-            let w = l.width;
             chart
                 .draw_series(LineSeries::new(
                     l.pts.iter().copied().filter(|p| p.1.is_finite()),
-                    c.stroke_width(w),
+                    l.color.stroke_width(l.width),
                 ))
-                .map_err(|e| err(&e))?
-                .label(l.label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(w))
-                });
+                .map_err(|e| err(&e))?;
         }
-        // Dashed, so that it never reads as one of the lines (the palette has a red too).
-        let red = RGBColor(200, 0, 0);
         for &h in limits {
             chart
                 .draw_series(DashedLineSeries::new(
@@ -319,22 +384,39 @@ fn draw_lines(
                     5,
                     red.stroke_width(3),
                 ))
-                .map_err(|e| err(&e))?
-                .label(format!("limit {h}"))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(3))
-                });
+                .map_err(|e| err(&e))?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| err(&e))?;
+        draw_legend(&strip, &entries).map_err(|e| err(&e))?;
         root.present().map_err(|e| err(&e))?;
     }
     write_atomic(path, |w| w.write_all(svg.as_bytes()))
+}
+
+/// The label row of each mark: the first row in which its label (centred on the mark, about 6
+/// px per character at 11 px) clears the labels already there. Marks outside [x0, x1] get row 0.
+fn mark_rows(marks: &[(f64, String)], x0: f64, x1: f64, w: u32) -> Vec<usize> {
+    // The plotting area spans roughly w - 110 px (the y label area and margins).
+    let px = |x: f64| 94.0 + (x - x0) / (x1 - x0) * (w as f64 - 110.0);
+    let mut order: Vec<usize> = (0..marks.len()).collect();
+    order.sort_by(|&a, &b| marks[a].0.total_cmp(&marks[b].0));
+    let mut row_end: Vec<f64> = Vec::new();
+    let mut rows = vec![0; marks.len()];
+    for k in order {
+        let (x, label) = &marks[k];
+        if *x < x0 || *x > x1 || label.is_empty() {
+            continue;
+        }
+        let half = 3.0 * label.chars().count() as f64 + 4.0;
+        let (a, b) = (px(*x) - half, px(*x) + half);
+        let r = row_end.iter().position(|&e| e < a).unwrap_or(row_end.len());
+        if r == row_end.len() {
+            row_end.push(b);
+        } else {
+            row_end[r] = b;
+        }
+        rows[k] = r;
+    }
+    rows
 }
 
 fn draw_histogram(
