@@ -169,6 +169,9 @@ enum Cmd {
         /// runs).
         #[arg(long)]
         difference: bool,
+        /// y axis label (default: the channels' units from results.meta.json).
+        #[arg(long)]
+        y_label: Option<String>,
     },
     /// Ride comfort and other metrics of acceleration channels in a results.csv: rms, max,
     /// ISO 2631-1 weighted rms a_w (Wk vertical, Wd horizontal), VDV, crest factor, MTVV,
@@ -506,7 +509,18 @@ fn run(cli: Cli) -> Result<()> {
             title,
             relative,
             difference,
-        } => plot_runs(&results, &channels, &out, title, relative, difference),
+            y_label,
+        } => plot_runs(
+            &results,
+            &channels,
+            &out,
+            PlotLabels {
+                title,
+                y_label,
+                relative,
+                difference,
+            },
+        ),
         Cmd::Schema => {
             outln!(
                 "{}",
@@ -852,15 +866,22 @@ fn run_names(results: &[PathBuf]) -> Vec<String> {
     }
 }
 
-/// `guideway plot`.
-fn plot_runs(
-    results: &[PathBuf],
-    channels: &[String],
-    out: &Path,
+/// `guideway plot`'s options beyond the files and channels.
+struct PlotLabels {
     title: Option<String>,
+    y_label: Option<String>,
     relative: bool,
     difference: bool,
-) -> Result<()> {
+}
+
+/// `guideway plot`.
+fn plot_runs(results: &[PathBuf], channels: &[String], out: &Path, o: PlotLabels) -> Result<()> {
+    let PlotLabels {
+        title,
+        y_label,
+        relative,
+        difference,
+    } = o;
     use guideway::output::plot::{plot_panels, Panel, Series};
     if results.is_empty() {
         return Err(Error::Usage("plot: give at least one results.csv".into()));
@@ -919,7 +940,9 @@ fn plot_runs(
     } else {
         format!(" [{}]", units.join(", "))
     };
-    let ylabel = if relative {
+    let ylabel = if let Some(l) = y_label {
+        l
+    } else if relative {
         format!("change from the first sample{unit}")
     } else {
         unit.trim_start().to_string()

@@ -139,7 +139,9 @@ def main(out: Path, h: float = 1e-3):
         "skyhook_monolithic.body.z.acc": mono[:, 2],
     })
     subprocess.run([str(GUIDEWAY), "plot", str(csv), "-c", "passive.body.z.acc",
-                    "-c", "skyhook_cosim.body.z.acc", "-o", str(out / "body_acc.svg")], check=True)
+                    "-c", "skyhook_cosim.body.z.acc", "-o", str(out / "body_acc.svg"),
+                    "--title", "Body acceleration: passive quarter car and skyhook damper (co-simulation)",
+                    "--y-label", "body acceleration [m/s2]"], check=True)
     a_p, a_a, a_m = rms(passive[:, 2]), rms(active[:, 2]), rms(mono[:, 2])
     print(f"rms body acceleration: passive {a_p:.4f}, skyhook co-sim {a_a:.4f} "
           f"({100 * (1 - a_a / a_p):.1f}% lower), skyhook monolithic {a_m:.4f} m/s^2")
