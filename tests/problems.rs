@@ -163,6 +163,8 @@ fn multistep_methods_restart_at_support_crossings() {
         v["options"]["integrator"] = method;
         v["options"]["step"] = serde_json::json!(step);
         v["outputs"]["channels"] = serde_json::json!(["front_left_road.z", "body.z"]);
+        // Its plots name channels left out here (a model error since plots are checked at load).
+        v["outputs"]["plots"] = serde_json::json!([]);
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
         Simulation::from_json_str(&v.to_string(), &dir, "p2.json").unwrap()
     };
@@ -204,6 +206,8 @@ fn implicit_residual_path_agrees_with_explicit_accel_path() {
         v["options"]["integrator"] = method;
         v["options"]["step"] = serde_json::json!(step);
         v["outputs"]["channels"] = serde_json::json!(["body.z", "rear_left_road.z"]);
+        // Its plots name channels left out here (a model error since plots are checked at load).
+        v["outputs"]["plots"] = serde_json::json!([]);
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
         Simulation::from_json_str(&v.to_string(), &dir, "p2.json")
             .unwrap()
