@@ -157,14 +157,27 @@ enum Cmd {
     },
     /// Plot channels of one or more results.csv files against time into an SVG.
     Plot {
-        /// results.csv files (channels of each are labelled FILE:channel when several are given).
+        /// results.csv files (with several, each curve is labelled `RUN: channel`, RUN the
+        /// file's folder name, or its stem when it is not called results.csv).
         results: Vec<PathBuf>,
         #[arg(long = "channel", short = 'c', required = true)]
         channels: Vec<String>,
         #[arg(long, short)]
         out: PathBuf,
-        #[arg(long, default_value = "")]
-        title: String,
+        /// Default: the channels (and runs) plotted.
+        #[arg(long)]
+        title: Option<String>,
+        /// Plot each channel's change from its first sample (motion about static equilibrium
+        /// when the run starts there).
+        #[arg(long)]
+        relative: bool,
+        /// Add a panel with the difference of each curve from the first run's (two or more
+        /// runs).
+        #[arg(long)]
+        difference: bool,
+        /// y axis label (default: the channels' units from results.meta.json).
+        #[arg(long)]
+        y_label: Option<String>,
     },
     /// Ride comfort and other metrics of acceleration channels in a results.csv: rms, max,
     /// ISO 2631-1 weighted rms a_w (Wk vertical, Wd horizontal), VDV, crest factor, MTVV,
@@ -174,9 +187,14 @@ enum Cmd {
         /// Channels (default: every `*.acc` channel of an x, y or z component).
         #[arg(long = "channel")]
         channels: Vec<String>,
-        /// Unit system of the results: SI or lbf-in-s (inches are converted to metres).
-        #[arg(long, default_value = "SI")]
-        units: String,
+        /// Unit system of the results: SI or lbf-in-s (inches are converted to metres). Default:
+        /// the one results.meta.json beside the file records; required without it.
+        #[arg(long)]
+        units: Option<String>,
+        /// ISO 2631-1 weighting of every channel: Wk, Wd, Wc, We, Wj or Wf (default: Wk for z,
+        /// Wd for x and y).
+        #[arg(long)]
+        weighting: Option<String>,
     },
 }
 
@@ -466,21 +484,32 @@ fn run(cli: Cli) -> Result<()> {
             results,
             channels,
             units,
+            weighting,
         } => {
             let text = std::fs::read_to_string(&results).map_err(|e| Error::io(&results, e))?;
-            let to_m = match units.as_str() {
-                "SI" => 1.0,
-                "lbf-in-s" => 0.0254,
-                other => {
-                    return Err(Error::Usage(format!(
-                        "--units: SI or lbf-in-s, got \"{other}\""
-                    )))
-                }
-            };
+            let (system, warning) = results_units(&results, units.as_deref())?;
+            if let Some(w) = warning {
+                warn(format_args!("warning: {w}"));
+            }
+            let to_m = guideway::units::unit_of(system, guideway::units::Quantity::Length).factor;
+            let weighting = weighting
+                .map(|w| {
+                    use guideway::metrics::weighting::Weighting::*;
+                    [Wk, Wd, Wc, We, Wj, Wf]
+                        .into_iter()
+                        .find(|k| k.name().eq_ignore_ascii_case(&w))
+                        .ok_or_else(|| {
+                            Error::Usage(format!(
+                                "--weighting: Wk, Wd, Wc, We, Wj or Wf, got \"{w}\""
+                            ))
+                        })
+                })
+                .transpose()?;
             let chans = (!channels.is_empty()).then_some(channels.as_slice());
+            outln!("# units of {}: {}", results.display(), system.name());
             out!(
                 "{}",
-                guideway::metrics::metrics_report(&text, chans, None, to_m)?
+                guideway::metrics::metrics_report(&text, chans, None, weighting, to_m)?
             );
             Ok(())
         }
@@ -489,41 +518,20 @@ fn run(cli: Cli) -> Result<()> {
             channels,
             out,
             title,
-        } => {
-            let mut recs = Vec::new();
-            for r in &results {
-                let text = std::fs::read_to_string(r).map_err(|e| Error::io(r, e))?;
-                recs.push((
-                    r,
-                    guideway::output::csv::read_csv(&text).map_err(|e| Error::io(r, e))?,
-                ));
-            }
-            let mut series = Vec::new();
-            for (path, rec) in &recs {
-                for c in &channels {
-                    let y = rec
-                        .column(c)
-                        .ok_or_else(|| Error::io(path.as_path(), format!("no channel \"{c}\"")))?;
-                    let label = if recs.len() > 1 {
-                        format!("{}:{c}", path.display())
-                    } else {
-                        c.clone()
-                    };
-                    series.push(guideway::output::plot::Series {
-                        label,
-                        x: &rec.time,
-                        y,
-                    });
-                }
-            }
-            refuse_overwrite(
-                &out,
-                results.iter().map(|r| ("one of its results", r.as_path())),
-            )?;
-            guideway::output::plot::plot_xy(&out, &title, "time [s]", "", &series, None)?;
-            outln!("wrote {}", out.display());
-            Ok(())
-        }
+            relative,
+            difference,
+            y_label,
+        } => plot_runs(
+            &results,
+            &channels,
+            &out,
+            PlotLabels {
+                title,
+                y_label,
+                relative,
+                difference,
+            },
+        ),
         Cmd::Schema => {
             outln!(
                 "{}",
@@ -547,7 +555,11 @@ fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) ->
     let plot_names = guideway::output::plot_files(&sim.model().outputs.plots, sim.file())?;
     let csv = out.join("results.csv");
     let summary_path = out.join("summary.txt");
-    let mut outputs = vec![csv.clone(), summary_path.clone()];
+    let mut outputs = vec![
+        csv.clone(),
+        guideway::output::meta::sidecar_path(&csv),
+        summary_path.clone(),
+    ];
     outputs.extend(plot_names.iter().map(|n| out.join(n)));
     let base = model.parent().unwrap_or(Path::new("."));
     let data: Vec<PathBuf> = sim.data_files().iter().map(|f| base.join(f)).collect();
@@ -597,6 +609,7 @@ fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) ->
     let wall = started.elapsed().as_secs_f64();
 
     write_csv_into(csv_tmp, &rec)?;
+    let meta = write_results_meta(&sim, model, &csv)?;
     let plots = write_plots(&sim, &rec, out, &plot_names)?;
     if let Some(tmp) = state_tmp {
         let text = serde_json::to_string_pretty(&sim.saved_state())
@@ -613,10 +626,40 @@ fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) ->
         rec.time.len(),
         rec.names.len()
     );
+    outln!("wrote {}", meta.display());
     for p in plots {
         outln!("wrote {}", p.display());
     }
     Ok(())
+}
+
+/// results.meta.json beside results.csv: units, the model's path and SHA-256, the program, the
+/// command line and each channel's unit.
+fn write_results_meta(sim: &Simulation, model: &Path, csv: &Path) -> Result<PathBuf> {
+    use guideway::output::meta::{sha256_hex, write_meta, ModelOrigin, ResultsMeta};
+    let channels = sim
+        .channels()
+        .iter()
+        .map(|c| {
+            (
+                c.name.clone(),
+                guideway::units::unit_of(sim.units(), c.quantity)
+                    .name
+                    .to_string(),
+            )
+        })
+        .collect();
+    let meta = ResultsMeta {
+        units: sim.units().name().to_string(),
+        model: Some(ModelOrigin {
+            path: model.display().to_string(),
+            sha256: std::fs::read(model).ok().map(|b| sha256_hex(&b)),
+        }),
+        created_by: format!("guideway {}", env!("CARGO_PKG_VERSION")),
+        command: Some(std::env::args().collect::<Vec<_>>().join(" ")),
+        channels,
+    };
+    write_meta(csv, &meta)
 }
 
 fn summary(
@@ -642,7 +685,15 @@ fn summary(
         "integrator {} (order {}), step {}, t = {} .. {}, {} steps, {} evaluations, {} restarts at events; {:.3} s wall ({:.3} s per simulated second)",
         sim.integrator().name(),
         sim.integrator().order(),
-        o.step,
+        if sim.step_used() < o.step {
+            format!(
+                "{} (options.step {} capped at the output interval)",
+                sim.step_used(),
+                o.step
+            )
+        } else {
+            o.step.to_string()
+        },
         o.start_time,
         o.end_time,
         stats.steps,
@@ -707,26 +758,20 @@ fn write_plots(
 ) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     let plots = &sim.model().outputs.plots;
-    for ((k, p), name) in plots.iter().enumerate().zip(names) {
-        for c in &p.channels {
-            if !rec.names.contains(c) {
-                return Err(guideway::ModelError::new(
-                    sim.file(),
-                    format!("$.outputs.plots[{k}].channels"),
-                    format!("channel \"{c}\" is not among the output channels"),
-                )
-                .into());
-            }
-        }
+    for (p, name) in plots.iter().zip(names) {
         let path = out.join(name);
         let ylabel = units_label(sim, &p.channels);
+        let reference = match sim.model().initial {
+            guideway::model::Initial::Static => "static equilibrium".to_string(),
+            _ => format!("the value at t = {}", sim.model().options.start_time),
+        };
         guideway::output::plot::plot_channels(
             &path,
             &p.title,
             rec,
             &p.channels,
             &ylabel,
-            p.relative,
+            p.relative.then_some(reference.as_str()),
         )?;
         written.push(path);
     }
@@ -734,7 +779,7 @@ fn write_plots(
         let chans: Vec<String> = rec.names.iter().take(4).cloned().collect();
         let path = out.join(&names[0]);
         let ylabel = units_label(sim, &chans);
-        guideway::output::plot::plot_channels(&path, sim.title(), rec, &chans, &ylabel, false)?;
+        guideway::output::plot::plot_channels(&path, sim.title(), rec, &chans, &ylabel, None)?;
         written.push(path);
     }
     Ok(written)
@@ -756,6 +801,216 @@ fn units_label(sim: &Simulation, channels: &[String]) -> String {
     } else {
         format!("[{}]", units.join(", "))
     }
+}
+
+/// The unit system of a results file: the one its sidecar (results.meta.json) records, which
+/// `--units` overrides with a warning when the two differ; without a sidecar `--units` is
+/// required (a guess is how a model in inches gets an a_w 39 times too large).
+fn results_units(
+    results: &Path,
+    given: Option<&str>,
+) -> Result<(guideway::units::UnitSystem, Option<String>)> {
+    use guideway::units::UnitSystem;
+    let given = given
+        .map(|u| {
+            UnitSystem::parse(u)
+                .ok_or_else(|| Error::Usage(format!("--units: SI or lbf-in-s, got \"{u}\"")))
+        })
+        .transpose()?;
+    let meta = guideway::output::meta::read_meta(results)?;
+    let side = guideway::output::meta::sidecar_path(results);
+    let recorded = match &meta {
+        Some(m) => Some(UnitSystem::parse(&m.units).ok_or_else(|| {
+            Error::io(
+                &side,
+                format!("$.units: SI or lbf-in-s, got \"{}\"", m.units),
+            )
+        })?),
+        None => None,
+    };
+    match (given, recorded) {
+        (Some(g), Some(r)) if g != r => Ok((
+            g,
+            Some(format!(
+                "--units {} contradicts {} (\"units\": \"{}\"); using {}",
+                g.name(),
+                side.display(),
+                r.name(),
+                g.name()
+            )),
+        )),
+        (Some(g), _) => Ok((g, None)),
+        (None, Some(r)) => Ok((r, None)),
+        (None, None) => Err(Error::Usage(format!(
+            "{}: the unit system of the results is unknown (no {}): give --units SI or --units lbf-in-s",
+            results.display(),
+            side.display()
+        ))),
+    }
+}
+
+/// A short name of a run: the folder of a `results.csv`, else the file's stem; the whole path
+/// when that does not tell the runs apart.
+fn run_names(results: &[PathBuf]) -> Vec<String> {
+    let short: Vec<String> = results
+        .iter()
+        .map(|r| {
+            let stem = r
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            if stem == "results" {
+                r.parent()
+                    .and_then(|p| p.file_name())
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or(stem)
+            } else {
+                stem
+            }
+        })
+        .collect();
+    let distinct = short.iter().collect::<std::collections::HashSet<_>>().len() == short.len();
+    if distinct {
+        short
+    } else {
+        results.iter().map(|r| r.display().to_string()).collect()
+    }
+}
+
+/// `guideway plot`'s options beyond the files and channels.
+struct PlotLabels {
+    title: Option<String>,
+    y_label: Option<String>,
+    relative: bool,
+    difference: bool,
+}
+
+/// `guideway plot`.
+fn plot_runs(results: &[PathBuf], channels: &[String], out: &Path, o: PlotLabels) -> Result<()> {
+    let PlotLabels {
+        title,
+        y_label,
+        relative,
+        difference,
+    } = o;
+    use guideway::output::plot::{plot_panels, Panel, Series};
+    if results.is_empty() {
+        return Err(Error::Usage("plot: give at least one results.csv".into()));
+    }
+    if difference && results.len() < 2 {
+        return Err(Error::Usage(
+            "plot --difference: give two or more results.csv files".into(),
+        ));
+    }
+    let mut recs = Vec::new();
+    let mut units: Vec<String> = Vec::new();
+    for r in results {
+        let text = std::fs::read_to_string(r).map_err(|e| Error::io(r, e))?;
+        let rec = guideway::output::csv::read_csv(&text).map_err(|e| Error::io(r, e))?;
+        if let Some(m) = guideway::output::meta::read_meta(r)? {
+            for c in channels {
+                if let Some(u) = m.channels.get(c) {
+                    if !units.contains(u) {
+                        units.push(u.clone());
+                    }
+                }
+            }
+        }
+        recs.push(rec);
+    }
+    let names = run_names(results);
+    let several = recs.len() > 1;
+    let mut series = Vec::new();
+    let mut columns = Vec::new();
+    for ((path, rec), run) in results.iter().zip(&recs).zip(&names) {
+        let mut cols = Vec::new();
+        for c in channels {
+            let mut y = rec
+                .column(c)
+                .ok_or_else(|| Error::io(path.as_path(), format!("no channel \"{c}\"")))?;
+            if relative {
+                let y0 = y.first().copied().unwrap_or(0.0);
+                y.iter_mut().for_each(|v| *v -= y0);
+            }
+            let label = if several {
+                format!("{run}: {c}")
+            } else {
+                c.clone()
+            };
+            cols.push(y.clone());
+            series.push(Series {
+                label,
+                x: &rec.time,
+                y,
+            });
+        }
+        columns.push(cols);
+    }
+    let unit = if units.is_empty() {
+        String::new()
+    } else {
+        format!(" [{}]", units.join(", "))
+    };
+    let ylabel = if let Some(l) = y_label {
+        l
+    } else if relative {
+        format!("change from the first sample{unit}")
+    } else {
+        unit.trim_start().to_string()
+    };
+    let title = title.unwrap_or_else(|| {
+        let what = channels.join(", ");
+        if several {
+            format!("{what}: {}", names.join(" vs "))
+        } else {
+            what
+        }
+    });
+    let mut diffs = Vec::new();
+    if difference {
+        for (k, (rec, run)) in recs.iter().zip(&names).enumerate().skip(1) {
+            if rec.time != recs[0].time {
+                return Err(Error::io(
+                    results[k].as_path(),
+                    format!(
+                        "plot --difference: its times differ from those of {}",
+                        names[0]
+                    ),
+                ));
+            }
+            for (j, c) in channels.iter().enumerate() {
+                let d: Vec<f64> = columns[k][j]
+                    .iter()
+                    .zip(&columns[0][j])
+                    .map(|(a, b)| a - b)
+                    .collect();
+                diffs.push(Series {
+                    label: format!("{run} - {}: {c}", names[0]),
+                    x: &rec.time,
+                    y: d,
+                });
+            }
+        }
+    }
+    let mut panels = vec![Panel {
+        ylabel,
+        series: &series,
+        hline: None,
+    }];
+    if difference {
+        panels.push(Panel {
+            ylabel: format!("difference{unit}"),
+            series: &diffs,
+            hline: None,
+        });
+    }
+    refuse_overwrite(
+        out,
+        results.iter().map(|r| ("one of its results", r.as_path())),
+    )?;
+    plot_panels(out, &title, "time [s]", &panels)?;
+    outln!("wrote {}", out.display());
+    Ok(())
 }
 
 /// `X=Y` -> (X, Y), for the `ssp` options.

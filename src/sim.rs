@@ -245,7 +245,45 @@ impl Simulation {
         Simulation::from_value(source, model, base_dir, file_label)
     }
 
-    fn from_value(source: Value, model: Model, base_dir: &Path, file: &str) -> Result<Simulation> {
+    fn from_value(
+        source: Value,
+        mut model: Model,
+        base_dir: &Path,
+        file: &str,
+    ) -> Result<Simulation> {
+        // A restart continues at the state file's time (started at 0, a car saved past a bump
+        // would meet it again): an explicit start_time must agree with it.
+        if let Initial::File { file: state } = &model.initial {
+            let saved = read_state_file(base_dir, state, file)?;
+            let given = source
+                .pointer("/options/start_time")
+                .and_then(Value::as_f64);
+            match given {
+                Some(t0) if t0 != saved.time => {
+                    return Err(ModelError::new(
+                        file,
+                        "$.options.start_time",
+                        format!(
+                            "{t0:e} differs from the time of the state file \"{state}\" ({:e}): remove start_time (a restart starts at the state's time) or set it to that time",
+                            saved.time
+                        ),
+                    )
+                    .into())
+                }
+                _ => model.options.start_time = saved.time,
+            }
+            if model.options.end_time <= saved.time {
+                return Err(ModelError::new(
+                    file,
+                    "$.options.end_time",
+                    format!(
+                        "must be > the state file's time ({:e}), got {:e}",
+                        saved.time, model.options.end_time
+                    ),
+                )
+                .into());
+            }
+        }
         let mut sys = System::build(&model, base_dir, file)?;
         let Meters {
             meters,
@@ -261,6 +299,22 @@ impl Simulation {
             "$.outputs.channels",
         )?;
         check_sizes(&mut sys, &model, &source, file, channels.len())?;
+        // Plots draw recorded channels only: an unknown name is a model error here, so that
+        // `check` (which builds the simulation without running it) reports it too.
+        for (k, p) in model.outputs.plots.iter().enumerate() {
+            for (j, c) in p.channels.iter().enumerate() {
+                if !channels.iter().any(|ch| &ch.name == c) {
+                    return Err(ModelError::new(
+                        file,
+                        format!("$.outputs.plots[{k}].channels[{j}]"),
+                        format!(
+                            "channel \"{c}\" is not among the output channels ($.outputs.channels)"
+                        ),
+                    )
+                    .into());
+                }
+            }
+        }
         let fmi = model.fmi.clone().unwrap_or_default();
         let fmi_outputs = match &fmi.outputs {
             Some(names) => {
@@ -504,11 +558,19 @@ impl Simulation {
         let Some(w) = self.highest_frequency() else {
             return;
         };
-        let h = self.model.options.step;
+        let h = self.step_used();
         if w * h > limit {
+            let what = if h < self.model.options.step {
+                format!(
+                    "$.options.step = {}, capped at the output interval $.outputs.interval = {}",
+                    crate::limits::fmt_num(self.model.options.step),
+                    crate::limits::fmt_num(h)
+                )
+            } else {
+                format!("$.options.step = {}", crate::limits::fmt_num(h))
+            };
             self.sys.warnings.push(format!(
-                "$.options.step = {}: beyond the stability limit of {} for the highest mode ({:.1} Hz): omega h = {:.2} > {:.3}; use a step below {:.3e} s or an implicit method (newmark, generalized_alpha, trapezoid)",
-                crate::limits::fmt_num(h),
+                "{what}: beyond the stability limit of {} for the highest mode ({:.1} Hz): omega h = {:.2} > {:.3}; use a step below {:.3e} s or an unconditionally stable method (newmark with 2 beta >= gamma >= 1/2, hht, generalized_alpha, trapezoid)",
                 self.integ.name(),
                 w / (2.0 * std::f64::consts::PI),
                 w * h,
@@ -623,6 +685,11 @@ impl Simulation {
             .interval
             .unwrap_or(self.model.options.step)
     }
+    /// The largest step a run takes: `options.step`, or the output interval when that is
+    /// shorter (every step ends on a sampling point).
+    pub fn step_used(&self) -> f64 {
+        self.model.options.step.min(self.output_interval())
+    }
     /// Data files the model references, relative to the model file's directory.
     pub fn data_files(&self) -> Vec<PathBuf> {
         data_files_of(&self.model)
@@ -715,7 +782,11 @@ impl Simulation {
             crate::model::path::set_number(&mut src, &p.path, v)
                 .map_err(|e| ModelError::new(&self.file, "$.fmi.parameters", e))?;
         }
-        let model = model_from_value(&src, &self.file)?;
+        let mut model = model_from_value(&src, &self.file)?;
+        if matches!(model.initial, Initial::File { .. }) {
+            // The restart time read from the state file at load.
+            model.options.start_time = self.model.options.start_time;
+        }
         let mut sys = System::build(&model, &self.base_dir, &self.file)?;
         // A tunable options.step or end time set through fmi2SetReal meets the same bounds as
         // the model file (else a step of 1e-300 makes the next fmi2DoStep never return).
@@ -892,21 +963,7 @@ impl Simulation {
             }
             Initial::Static => self.static_equilibrium()?,
             Initial::File { file } => {
-                let path = self.base_dir.join(&file);
-                let text = std::fs::read_to_string(&path).map_err(|e| {
-                    ModelError::new(
-                        &self.file,
-                        "$.initial.file",
-                        format!("cannot read state file \"{}\": {e}", path.display()),
-                    )
-                })?;
-                let saved: SavedState = serde_json::from_str(&text).map_err(|e| {
-                    ModelError::new(
-                        &self.file,
-                        "$.initial.file",
-                        format!("\"{}\" is not a state file: {e}", path.display()),
-                    )
-                })?;
+                let saved = read_state_file(&self.base_dir, &file, &self.file)?;
                 for (name, &(q, v)) in &saved.dofs {
                     let j = self.sys.dofs.lookup(name).and_then(|i| self.sys.free_index(i)).ok_or_else(|| {
                         ModelError::new(&self.file, "$.initial.file", format!("state file names \"{name}\", not an independent DOF of this model"))
@@ -1395,6 +1452,30 @@ fn check_sizes(
         &span_src,
     )?;
     Ok(())
+}
+
+/// Reads the state file `name` (relative to `base_dir`) that `$.initial.file` of `model_file`
+/// names.
+fn read_state_file(
+    base_dir: &Path,
+    name: &str,
+    model_file: &str,
+) -> std::result::Result<SavedState, ModelError> {
+    let path = base_dir.join(name);
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        ModelError::new(
+            model_file,
+            "$.initial.file",
+            format!("cannot read state file \"{}\": {e}", path.display()),
+        )
+    })?;
+    serde_json::from_str(&text).map_err(|e| {
+        ModelError::new(
+            model_file,
+            "$.initial.file",
+            format!("\"{}\" is not a state file: {e}", path.display()),
+        )
+    })
 }
 
 /// A state file: the independent DOFs by name, (displacement, velocity).

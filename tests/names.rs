@@ -364,6 +364,7 @@ fn metrics_refuses_nan_naming_column_and_row() {
         "time,a.z.acc\n0,1e300\n0.01,-1e300\n0.02,1e300\n0.03,0\n",
         None,
         None,
+        None,
         1.0,
     );
     let e = rep.unwrap_err().to_string();
