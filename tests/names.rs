@@ -333,7 +333,7 @@ fn metrics_refuses_nan_naming_column_and_row() {
         let p = dir.path().join("results.csv");
         std::fs::write(&p, csv).unwrap();
         std::process::Command::new(env!("CARGO_BIN_EXE_guideway"))
-            .args(["metrics", p.to_str().unwrap()])
+            .args(["metrics", p.to_str().unwrap(), "--units", "SI"])
             .output()
             .unwrap()
     };

@@ -182,26 +182,18 @@ pub struct SspReport {
     pub parameters: usize,
 }
 
-/// Whether `name` may name a component: an ASCII letter or '_', then letters, digits, '_' or
-/// '-'. The name is the `source` entry `resources/NAME.fmu` (a URI reference and a zip path) and
-/// an XML attribute: a control character, a space or '%' would not survive all three alike.
-/// A local rule until the model's shared name rule (src/model/validate.rs) lands.
-fn component_name_ok(name: &str) -> bool {
-    let mut c = name.chars();
-    c.next()
-        .is_some_and(|f| f.is_ascii_alphabetic() || f == '_')
-        && c.all(|x| x.is_ascii_alphanumeric() || x == '_' || x == '-')
-}
-
 /// What can be refused before any FMU is read: component names, non-finite numbers.
 fn check_system(system: &SspSystem) -> Result<()> {
     let mut names = std::collections::BTreeSet::new();
     for c in &system.components {
-        if !component_name_ok(&c.name) {
+        // The model's one name rule: the name is also the `source` entry `resources/NAME.fmu`
+        // (a URI reference and a zip path) and an XML attribute.
+        if !crate::model::names::is_name(&c.name) {
             return Err(Error::Usage(format!(
-                "component name {:?} ({}): use an ASCII letter or '_', then letters, digits, '_' or '-'",
+                "component name {:?} ({}): use an ASCII letter or '_', then letters, digits and '_' ({})",
                 c.name,
-                c.fmu.display()
+                c.fmu.display(),
+                crate::model::names::NAME_PATTERN
             )));
         }
         if !names.insert(&c.name) {
@@ -567,6 +559,7 @@ mod tests {
             "a/b",
             "1a",
             "a%20",
+            "plant-b",
             "\u{e9}t\u{e9}",
         ] {
             let (mut s, v) = system();
@@ -594,8 +587,8 @@ mod tests {
             assert!(system_structure(&s, &v).is_err());
         }
         let (mut s, v) = system();
-        s.components[0].name = "plant_2-b".into();
-        s.connections[0].from_component = "plant_2-b".into();
+        s.components[0].name = "plant_2b".into();
+        s.connections[0].from_component = "plant_2b".into();
         assert!(system_structure(&s, &v).is_ok());
     }
 }
