@@ -12,7 +12,7 @@ Skipped, and only these:
   commands that need machines this test does not have (a Dask cluster);
 - the line `scripts/test` (this suite is what it runs).
 
-Afterwards nothing may have appeared in the clone outside runs/, target/ and .venv (commands write
+Afterwards nothing may have appeared in the clone outside runs/, target/, .venv and .pytest_cache (commands write
 their output under runs/, never into the repository).
 """
 
@@ -27,7 +27,8 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 FILES = ["README.md", "python/README.md", "examples/studies/README.md", "examples/cosim/README.md"]
 SKIP = re.compile(r"<!--\s*readme-test:\s*skip\s*\((.+?)\)\s*-->")
-ALLOWED_OUTPUT = ("runs/", "target/", ".venv")
+# .pytest_cache: written by the python/README.md test command, ignored by git like target/.
+ALLOWED_OUTPUT = ("runs/", "target/", ".venv", ".pytest_cache/")
 
 
 def blocks(path: Path):
