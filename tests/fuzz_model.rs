@@ -79,6 +79,16 @@ fn short_fuzz_pass() {
         }
     }
     assert_eq!(rep.cases, n);
+    // Every attack class of issue 11 is exercised, and some of each load (so that the output,
+    // channel and modelDescription checks run on them).
+    for c in harness::CLASSES {
+        let (made, loaded) = rep.classes.get(c).copied().unwrap_or_default();
+        assert!(
+            made > 0 && loaded > 0,
+            "attack class {c:?}: {made} cases, {loaded} loaded: {}",
+            rep.summary(seed)
+        );
+    }
     // The mix must reach every stage: some cases load, some are refused, some are integrated.
     assert!(
         rep.ok > n / 50 && rep.error > n / 2 && rep.ran > n / 200,
@@ -91,6 +101,75 @@ fn short_fuzz_pass() {
         new.len(),
         new.join("\n")
     );
+}
+
+/// The checks of issue 11 on loaded models can fail: plot files outside the folder or on the
+/// program's files, duplicate channel names, characters XML 1.0 forbids.
+#[test]
+fn output_checks_recognize_violations() {
+    for bad in [
+        "../x.svg",
+        "/tmp/x.svg",
+        "a/b.svg",
+        "a\\b.svg",
+        ".hidden.svg",
+        "",
+        "..",
+        "results.csv",
+        "Summary.TXT",
+        "results.meta.json",
+        "x\n.svg",
+    ] {
+        assert!(
+            harness::plot_file_violation(bad, &[]).is_some(),
+            "{bad:?} passed"
+        );
+    }
+    assert!(harness::plot_file_violation(&"x".repeat(300), &[]).is_some());
+    assert!(harness::plot_file_violation("ok.svg", &["ok.svg".into()]).is_some());
+    assert!(harness::plot_file_violation("OK.svg", &["ok.svg".into()]).is_some());
+    assert_eq!(harness::plot_file_violation("ok.svg", &[]), None);
+    assert_eq!(
+        harness::duplicate(["a.z", "b.z", "a.z"].into_iter()),
+        Some("a.z")
+    );
+    assert_eq!(harness::duplicate(["a.z", "b.z"].into_iter()), None);
+    for c in ['\u{0}', '\u{1}', '\u{FFFE}', '\u{FFFF}', '\u{1F}'] {
+        assert!(!harness::is_xml_char(c), "{c:?}");
+    }
+    for c in ['\t', '\n', '<', '&', '\u{FFFD}', '\u{10000}'] {
+        assert!(harness::is_xml_char(c), "{c:?}");
+    }
+    // A model that loads passes all of them, title with XML specials included.
+    let m = json!({"title": "a <b> & ]]> \"q\" 'x', \t tab", "units": "SI",
+        "nodes": [{"name": "m", "components": ["z"]}],
+        "elements": [{"type": "mass", "name": "mm", "node": "m", "mass": 1.0}, {"type": "spring", "name": "k", "b": {"node": "m"}, "direction": "z", "k": 100.0}],
+        "options": {"step": 1e-3, "end_time": 0.01},
+        "outputs": {"plots": [{"title": "p", "channels": ["m.z"], "file": "p.svg"}]},
+        "fmi": {"outputs": ["m.z"], "parameters": [{"name": "kk", "path": "elements.k.k", "description": "d <&> \"x\""}]}});
+    let sim = Simulation::from_json_str(&m.to_string(), &repo(), harness::LABEL).expect("loads");
+    assert_eq!(harness::check_loaded(&sim), None);
+}
+
+/// The giant chains of the attack family (20,000 nodes with masses and springs; static
+/// equilibrium, Newmark): each loads or is refused with a located error within 20 s, and when
+/// it loads its outputs pass the checks.
+#[test]
+fn giant_chains_load_or_are_refused_quickly() {
+    for init in ["static", "newmark"] {
+        let text = harness::chain(20_000, init).to_string();
+        let t0 = std::time::Instant::now();
+        let o = outcome(&text, true);
+        assert!(
+            matches!(o, harness::Outcome::Ok { .. } | harness::Outcome::Error),
+            "{init}: {o:?}"
+        );
+        assert!(
+            t0.elapsed() < Duration::from_secs(20),
+            "{init}: {:?}",
+            t0.elapsed()
+        );
+    }
 }
 
 /// The harness's own check on one text, for the reproducers (on a worker thread, like the pass).

@@ -308,6 +308,12 @@ pub enum Outcome {
     Hang {
         message: String,
     },
+    /// A model that loaded but breaks a property of its outputs (see [`check_loaded`]): a plot
+    /// outside the output folder or on one of the program's own files, two channels of one
+    /// name, a modelDescription.xml that does not parse or alters free text.
+    Unsafe {
+        message: String,
+    },
 }
 
 impl Outcome {
@@ -320,6 +326,7 @@ impl Outcome {
             }
             Outcome::NaN { message } => Some(first_words(message, 6)),
             Outcome::Hang { message } => Some(first_words(message, 8)),
+            Outcome::Unsafe { message } => Some(first_words(message, 6)),
             _ => None,
         }
     }
@@ -439,6 +446,9 @@ fn check_inner(text: &str, base_dir: &Path, run: bool, limits: Limits) -> Outcom
         Ok(s) => s,
         Err(e) => return judge_error(&e),
     };
+    if let Some(message) = check_loaded(&sim) {
+        return Outcome::Unsafe { message };
+    }
     if !run || sim.system().nfree() > limits.max_dofs_to_run {
         return Outcome::Ok {
             ran: false,
@@ -514,6 +524,154 @@ fn check_inner(text: &str, base_dir: &Path, run: bool, limits: Limits) -> Outcom
     }
 }
 
+/// Properties of a model that loaded, checked here rather than trusted to the loader:
+/// (a) every plot file `guideway run` will write is one plain name inside the output folder,
+/// none of [`OWN_FILES`], no two the same ignoring case; (b) channel names are unique;
+/// (c) the modelDescription.xml built from it parses with `fmi-schema` and carries the title,
+/// variable names and descriptions unchanged (XML escaping undone by the parser), characters
+/// XML 1.0 forbids replaced by U+FFFD; (d) the run it asks for is within the run-length and
+/// output-size limits.
+pub fn check_loaded(sim: &Simulation) -> Option<String> {
+    let plots = &sim.model().outputs.plots;
+    let files = match guideway::output::plot_files(plots, LABEL) {
+        Ok(f) => f,
+        Err(e) => {
+            return Some(format!(
+                "plot files of a loaded model refused only at run: {e}"
+            ))
+        }
+    };
+    let mut seen: Vec<String> = Vec::new();
+    for (k, f) in files.iter().enumerate() {
+        if let Some(why) = plot_file_violation(f, &seen) {
+            return Some(why);
+        }
+        if let Some(given) = plots.get(k).and_then(|p| p.file.as_ref()) {
+            if given != f {
+                return Some(format!("plot file {given:?} written as {f:?}"));
+            }
+        }
+        seen.push(f.to_lowercase());
+    }
+    // (d) The run it asks for is bounded: steps and recorded samples (the limits' own figures,
+    // recomputed here from the options as loaded, trains' passage time included).
+    let o = &sim.model().options;
+    let span = o.end_time - o.start_time;
+    let steps = span / o.step;
+    if !(steps <= guideway::limits::MAX_STEPS) {
+        return Some(format!(
+            "run of {steps:e} steps accepted (end_time {:e}, step {:e})",
+            o.end_time, o.step
+        ));
+    }
+    let interval = sim.model().outputs.interval.unwrap_or(o.step).max(o.step);
+    let bytes = (span / interval + 1.0) * (sim.channels().len() as f64 + 1.0) * 8.0;
+    if !(bytes <= guideway::limits::MAX_OUTPUT_BYTES) {
+        return Some(format!(
+            "recording of {bytes:e} bytes accepted (interval {interval:e}, {} channels)",
+            sim.channels().len()
+        ));
+    }
+    if let Some(d) = duplicate(sim.channels().iter().map(|c| c.name.as_str())) {
+        return Some(format!("channel name {d:?} used twice"));
+    }
+    let Ok(md) = guideway::fmu::description::ModelDescription::new(
+        sim.title(),
+        "{00000000-0000-0000-0000-000000000000}",
+        "fuzz",
+        sim.units(),
+        sim.variables(),
+        sim.experiment(),
+    ) else {
+        return None;
+    };
+    let xml = md.to_xml();
+    let back: fmi_schema::fmi2::Fmi2ModelDescription = match fmi_schema::deserialize(&xml) {
+        Ok(b) => b,
+        Err(e) => return Some(format!("modelDescription.xml does not parse: {e}")),
+    };
+    let clean = |s: &str| -> String {
+        s.chars()
+            .map(|c| if is_xml_char(c) { c } else { '\u{FFFD}' })
+            .collect()
+    };
+    // An empty title gives the model identifier (FMI: modelName is required).
+    let want = if sim.title().is_empty() {
+        "fuzz".to_string()
+    } else {
+        clean(sim.title())
+    };
+    if back.model_name != want {
+        return Some(format!(
+            "modelDescription.xml modelName {:?}, title {:?}",
+            back.model_name,
+            sim.title()
+        ));
+    }
+    let vars = &back.model_variables.variables;
+    if vars.len() != sim.variables().len() {
+        return Some(format!(
+            "modelDescription.xml has {} variables, the model {}",
+            vars.len(),
+            sim.variables().len()
+        ));
+    }
+    for (x, v) in vars.iter().zip(sim.variables()) {
+        let d = x.description.clone().unwrap_or_default();
+        if x.name != clean(&v.name) || d != clean(&v.description) {
+            return Some(format!(
+                "modelDescription.xml variable {:?} ({d:?}), model {:?} ({:?})",
+                x.name, v.name, v.description
+            ));
+        }
+    }
+    None
+}
+
+/// Why plot file `f` (one of [`guideway::output::plot_files`]) is unsafe to write into an output
+/// folder that already gets `seen` (lower-case) plots, if it is: it must be one plain name inside
+/// the folder (resolved lexically: exactly one normal path component), not hidden, no control
+/// characters, at most 255 bytes, none of [`OWN_FILES`] and not already written, ignoring case.
+pub fn plot_file_violation(f: &str, seen: &[String]) -> Option<String> {
+    use std::path::Component;
+    let out = Path::new("/fuzz-out");
+    let joined = out.join(f);
+    let inside = joined.strip_prefix(out).ok().is_some_and(|rest| {
+        let c: Vec<_> = rest.components().collect();
+        c.len() == 1 && matches!(c[0], Component::Normal(_))
+    });
+    if !inside || f.contains(['/', '\\']) {
+        return Some(format!(
+            "plot file {f:?} resolves outside the output folder"
+        ));
+    }
+    if f.starts_with('.') || f.chars().any(char::is_control) || f.len() > 255 {
+        return Some(format!(
+            "plot file {f:?} is hidden, has control characters or is too long"
+        ));
+    }
+    let lower = f.to_lowercase();
+    if OWN_FILES.contains(&lower.as_str()) {
+        return Some(format!("plot file {f:?} is one of the program's own files"));
+    }
+    if seen.contains(&lower) {
+        return Some(format!("plot file {f:?} written twice"));
+    }
+    None
+}
+
+/// A name that occurs twice.
+pub fn duplicate<'a>(names: impl Iterator<Item = &'a str>) -> Option<&'a str> {
+    let mut v: Vec<&str> = names.collect();
+    v.sort_unstable();
+    v.windows(2).find(|w| w[0] == w[1]).map(|w| w[0])
+}
+
+/// XML 1.0 section 2.2 `Char`, written out here (not the program's own test of it).
+pub fn is_xml_char(c: char) -> bool {
+    matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{D7FF}' | '\u{E000}'..='\u{FFFD}' | '\u{10000}'..)
+}
+
 /// A refusal must name the file label and, for model errors, a JSON path (`$...`) or a text
 /// position (`line L, column C`) and a non-empty message.
 pub fn judge_error(e: &Error) -> Outcome {
@@ -551,29 +709,6 @@ pub fn known(o: &Outcome) -> Option<&'static str> {
         return None;
     };
     KNOWN.iter().find(|(m, _)| message.contains(m)).map(|k| k.1)
-}
-
-/// Inputs that would exhaust memory or time rather than panic (an out-of-memory abort no
-/// `catch_unwind` can catch; 10^5 modes take 18 s to load): the harness skips them and counts
-/// them, so that one known problem does not end a long run. Reproducer: `known_huge_modes_*`.
-pub fn would_abort(text: &str) -> Option<&'static str> {
-    let Ok(v) = serde_json::from_str::<Value>(text) else {
-        return None;
-    };
-    would_abort_value(&v)
-}
-
-/// [`would_abort`] on a parsed value.
-pub fn would_abort_value(v: &Value) -> Option<&'static str> {
-    let nodes = v.get("nodes")?.as_array()?;
-    for n in nodes {
-        if let Some(m) = n.get("modes").and_then(Value::as_u64) {
-            if m > 2000 {
-                return Some("node with more than 2000 modes: load time quadratic in modes, memory unbounded");
-            }
-        }
-    }
-    None
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1164,12 +1299,13 @@ pub struct Case {
     pub run: bool,
     /// How it was made (seed and mutations), for the report.
     pub how: String,
-    /// Set when the input is a known way to exhaust memory ([`would_abort`]).
-    pub abort: Option<&'static str>,
+    /// The attack class ([`CLASSES`]) of a targeted case.
+    pub class: Option<&'static str>,
 }
 
 /// Make case `i` of a run. Mix: 4 % arbitrary bytes, 4 % arbitrary JSON values, 12 % text
-/// damage of a (possibly mutated) seed, 80 % one to four tree mutations of a seed. 15 % of the
+/// damage of a (possibly mutated) seed, 67 % one to four tree mutations of a seed, 13 % one
+/// targeted [`attack`]. 15 % of the
 /// cases drive the integrator when they load.
 pub fn make_case(rng: &mut Rng, seeds: &[Seed], repo: &Path) -> Case {
     let run = rng.chance(0.15);
@@ -1181,7 +1317,7 @@ pub fn make_case(rng: &mut Rng, seeds: &[Seed], repo: &Path) -> Case {
             base_dir: repo.to_path_buf(),
             run,
             how: "bytes".into(),
-            abort: None,
+            class: None,
         };
     }
     if r < 8 {
@@ -1196,13 +1332,12 @@ pub fn make_case(rng: &mut Rng, seeds: &[Seed], repo: &Path) -> Case {
             }
             v = Value::Object(m);
         }
-        let abort = would_abort_value(&v);
         return Case {
             text: to_text(&v, false),
             base_dir: repo.to_path_buf(),
             run,
             how: "json value".into(),
-            abort,
+            class: None,
         };
     }
     let seed = rng.pick(seeds);
@@ -1215,6 +1350,17 @@ pub fn make_case(rng: &mut Rng, seeds: &[Seed], repo: &Path) -> Case {
     };
     let mut v = seed.value.clone();
     let mut how = seed.name.clone();
+    if r >= 87 {
+        let (class, what) = attack(rng, &mut v);
+        how.push_str(&format!(" / {class}: {what}"));
+        return Case {
+            text: to_text(&v, false),
+            base_dir: seed.base_dir.clone(),
+            run,
+            how,
+            class: Some(class),
+        };
+    }
     let n = if r < 20 {
         rng.below(2)
     } else {
@@ -1226,19 +1372,16 @@ pub fn make_case(rng: &mut Rng, seeds: &[Seed], repo: &Path) -> Case {
     }
     // Pretty text sometimes, so that truncation and flips land at every kind of place.
     let mut text = to_text(&v, rng.chance(0.2));
-    let mut abort = would_abort_value(&v);
     if r < 20 {
         text = mutate_text(rng, &text);
         how.push_str(" / text");
-        // Damage can make numbers longer (a doubled range): look again.
-        abort = would_abort(&text);
     }
     Case {
         text,
         base_dir: seed.base_dir.clone(),
         run,
         how,
-        abort,
+        class: None,
     }
 }
 
@@ -1355,7 +1498,8 @@ pub struct Report {
     pub other_violations: u64,
     /// Violations (panics or others) matching [`KNOWN`].
     pub known: u64,
-    pub skipped_abort: u64,
+    /// Targeted cases per attack class, and how many of them loaded.
+    pub classes: BTreeMap<&'static str, (u64, u64)>,
     pub findings: BTreeMap<String, Finding>,
     pub elapsed: Duration,
     /// Time spent making cases (the rest is the library's and the checks').
@@ -1372,7 +1516,7 @@ impl Report {
     }
     pub fn summary(&self, seed: u64) -> String {
         format!(
-            "fuzz_model: seed {seed}: {} cases in {:.1} s ({:.0} cases/s; {:.0} % of the time making cases): ok {} (integrated {}, {} of them with a run error), error {}, panic {}, other violations {} ({} of all violations known), skipped (would abort) {}",
+            "fuzz_model: seed {seed}: {} cases in {:.1} s ({:.0} cases/s; {:.0} % of the time making cases): ok {} (integrated {}, {} of them with a run error), error {}, panic {}, other violations {} ({} of all violations known)",
             self.cases,
             self.elapsed.as_secs_f64(),
             self.cases_per_second(),
@@ -1383,9 +1527,12 @@ impl Report {
             self.error,
             self.panics,
             self.other_violations,
-            self.known,
-            self.skipped_abort
-        )
+            self.known
+        ) + &self
+            .classes
+            .iter()
+            .map(|(c, (n, ok))| format!("; {c} {n} ({ok} loaded)"))
+            .collect::<String>()
     }
 }
 
@@ -1446,13 +1593,13 @@ pub fn run(
             g.1.clone_from(&case.text);
         }
         rep.cases += 1;
-        if case.abort.is_some() {
-            rep.skipped_abort += 1;
-            hb.counter.fetch_add(1, Ordering::Relaxed);
-            continue;
-        }
         let o = check_case(&case.text, &case.base_dir, case.run, limits, slot);
         hb.counter.fetch_add(1, Ordering::Relaxed);
+        if let Some(c) = case.class {
+            let e = rep.classes.entry(c).or_default();
+            e.0 += 1;
+            e.1 += matches!(o, Outcome::Ok { .. }) as u64;
+        }
         match &o {
             Outcome::Ok { ran, run_error } => {
                 rep.ok += 1;
@@ -1472,7 +1619,8 @@ pub fn run(
                 Outcome::Panic { message, .. }
                 | Outcome::BadError { message }
                 | Outcome::NaN { message }
-                | Outcome::Hang { message } => message.clone(),
+                | Outcome::Hang { message }
+                | Outcome::Unsafe { message } => message.clone(),
                 _ => String::new(),
             };
             // Non-panic violations have many causes behind one message: keep one per seed model.
@@ -1505,4 +1653,368 @@ pub fn run(
     }
     rep.elapsed = start.elapsed();
     rep
+}
+
+// ---------------------------------------------------------------------------------------------
+// Targeted attacks (issue 11): output paths, giant sizes and run lengths, name collisions,
+// XML-forbidden and hostile characters.
+
+/// The attack classes, in the order [`Report::classes`] counts them.
+pub const CLASSES: &[&str] = &[
+    "output path",
+    "giant size",
+    "name collision",
+    "hostile chars",
+];
+
+/// Files the program itself writes into an output folder (`guideway run`: results.csv,
+/// summary.txt; `guideway sweep`: cases.csv, summary.txt, journal.jsonl; and the metadata file
+/// name the issue names): no plot may be one of them.
+pub const OWN_FILES: &[&str] = &[
+    "results.csv",
+    "summary.txt",
+    "results.meta.json",
+    "cases.csv",
+    "journal.jsonl",
+];
+
+/// Plot `file` values that try to leave the output folder or hit the program's own files.
+const PLOT_FILES: &[&str] = &[
+    "../x.svg",
+    "/tmp/x.svg",
+    "results.csv",
+    "summary.txt",
+    "results.meta.json",
+    "RESULTS.CSV",
+    "a/b.svg",
+    "a\\b.svg",
+    ".hidden.svg",
+    "",
+    ".svg",
+    "..",
+    "plot1.svg",
+    "C:x.svg",
+    "x\u{0}.svg",
+    "x\n.svg",
+    "ok.svg",
+    "Body.SVG",
+];
+
+/// Hostile characters for titles, descriptions and names.
+const HOSTILE: &[&str] = &[
+    "\u{FFFE}",
+    "\u{FFFF}",
+    "\u{1}",
+    "\u{0}",
+    "\n",
+    "\t",
+    "\r",
+    "<",
+    "&",
+    "]]>",
+    "\"",
+    "'",
+    ",",
+    "&amp;",
+    "<![CDATA[",
+    "\u{7f}",
+    "\u{85}",
+    "\u{D7FF}",
+    "\u{10FFFF}",
+];
+
+fn hostile_string(rng: &mut Rng) -> String {
+    let mut s = String::from(*rng.pick(&["a", "t", "", "x y"]));
+    for _ in 0..rng.below(3) + 1 {
+        s.push_str(rng.pick::<&str>(HOSTILE));
+        if rng.chance(0.5) {
+            s.push('b');
+        }
+    }
+    s
+}
+
+fn obj<'a>(v: &'a mut Value, key: &str) -> &'a mut Map<String, Value> {
+    if !v.get(key).is_some_and(Value::is_object) {
+        v[key] = json!({});
+    }
+    v[key].as_object_mut().expect("just made an object")
+}
+
+fn arr<'a>(v: &'a mut Value, key: &str) -> &'a mut Vec<Value> {
+    if !v.get(key).is_some_and(Value::is_array) {
+        v[key] = json!([]);
+    }
+    v[key].as_array_mut().expect("just made an array")
+}
+
+fn names_of(v: &Value, key: &str) -> Vec<String> {
+    v.get(key)
+        .and_then(Value::as_array)
+        .map(|a| {
+            a.iter()
+                .filter_map(|x| x.get("name").and_then(Value::as_str).map(str::to_string))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// A chain of `n` nodes with masses and springs (ground - n0 - n1 - ...), one z each.
+pub fn chain(n: usize, initial: &str) -> Value {
+    let mut nodes = Vec::with_capacity(n);
+    let mut elements = Vec::with_capacity(2 * n);
+    for i in 0..n {
+        nodes.push(json!({"name": format!("n{i}"), "components": ["z"]}));
+        elements.push(
+            json!({"type": "mass", "name": format!("m{i}"), "node": format!("n{i}"), "mass": 1.0}),
+        );
+        let a = if i == 0 {
+            json!({"type": "spring", "name": format!("k{i}"), "b": {"node": "n0"}, "direction": "z", "k": 1000.0})
+        } else {
+            json!({"type": "spring", "name": format!("k{i}"), "a": {"node": format!("n{}", i - 1)}, "b": {"node": format!("n{i}")}, "direction": "z", "k": 1000.0})
+        };
+        elements.push(a);
+    }
+    let mut m = json!({
+        "title": "chain",
+        "units": "SI",
+        "nodes": nodes,
+        "elements": elements,
+        "options": {"step": 1e-3, "end_time": 0.01, "gravity": true},
+        "outputs": {"interval": 1e-3, "channels": ["n0.z"]}
+    });
+    match initial {
+        "static" => m["initial"] = json!({"type": "static"}),
+        _ => m["options"]["integrator"] = json!({"method": "newmark"}),
+    }
+    m
+}
+
+/// One targeted attack on a copy of a seed; returns its class and a description.
+pub fn attack(rng: &mut Rng, v: &mut Value) -> (&'static str, String) {
+    let class = rng.below(CLASSES.len());
+    match class {
+        0 => {
+            let f: Value = match rng.below(10) {
+                0 => Value::String("x".repeat(300) + ".svg"),
+                1 => Value::String(format!("{}.svg", "a".repeat(251))),
+                2 => Value::Null,
+                _ => Value::String(rng.pick(PLOT_FILES).to_string()),
+            };
+            let ch = v
+                .pointer("/outputs/channels/0")
+                .and_then(Value::as_str)
+                .filter(|c| *c != "all")
+                .unwrap_or("time")
+                .to_string();
+            let title = if rng.chance(0.3) {
+                "../../etc/x".to_string()
+            } else {
+                "p".to_string()
+            };
+            let outputs = obj(v, "outputs");
+            let plots = outputs.entry("plots").or_insert_with(|| json!([]));
+            if !plots.is_array() {
+                *plots = json!([]);
+            }
+            let plots = plots.as_array_mut().expect("array");
+            let mut p = json!({"title": title, "channels": [ch]});
+            if !f.is_null() {
+                p["file"] = f.clone();
+            }
+            if plots.is_empty() || rng.chance(0.4) {
+                plots.push(p);
+            } else {
+                let i = rng.below(plots.len());
+                if f.is_null() {
+                    if let Some(o) = plots[i].as_object_mut() {
+                        o.remove("file");
+                    }
+                } else {
+                    plots[i]["file"] = f.clone();
+                }
+            }
+            ("output path", format!("plot file {f}"))
+        }
+        1 => {
+            // The 20,000-node chains take about a second each to build and load: rare in a run
+            // (about 70 in 10^6 cases); `giant_chains_load_or_are_refused_quickly` always has them.
+            let mut k = rng.below(9);
+            if (6..=7).contains(&k) && !rng.chance(0.01) {
+                k = 8;
+            }
+            let what = match k {
+                0 => {
+                    obj(v, "options").insert("end_time".into(), json!(1e300));
+                    "end_time 1e300"
+                }
+                1 => {
+                    obj(v, "options").insert("step".into(), json!(1e-300));
+                    "step 1e-300"
+                }
+                2 => {
+                    obj(v, "outputs").insert("interval".into(), json!(5e-324));
+                    "interval 5e-324"
+                }
+                3 => {
+                    obj(v, "options").insert("speed".into(), json!(1e-9));
+                    if v.get("trains").is_none() {
+                        if let Some(g) = names_of(v, "guideways").first() {
+                            v["trains"] = json!([{"name": "t", "guideway": g, "x0": 0.0, "train": {"type": "hslm", "id": 1}}]);
+                        }
+                    }
+                    "speed 1e-9"
+                }
+                4 => {
+                    let g = names_of(v, "guideways").first().cloned();
+                    let trains = arr(v, "trains");
+                    match (trains.first_mut(), g) {
+                        (Some(t), _) => t["until_clear"] = json!(1e300),
+                        (None, Some(g)) => trains.push(json!({"name": "t", "guideway": g, "x0": 0.0, "train": {"type": "hslm", "id": 1}, "until_clear": 1e300})),
+                        _ => {}
+                    }
+                    "until_clear 1e300"
+                }
+                5 => {
+                    let nodes = arr(v, "nodes");
+                    match nodes.iter_mut().find(|n| n.get("modes").is_some()) {
+                        Some(n) => n["modes"] = json!(100_000),
+                        None => nodes.push(json!({"name": "big", "modes": 100_000})),
+                    }
+                    "node with 10^5 modes"
+                }
+                6 => {
+                    *v = chain(20_000, "static");
+                    "20,000-node chain, static"
+                }
+                7 => {
+                    *v = chain(20_000, "newmark");
+                    "20,000-node chain, newmark"
+                }
+                _ => {
+                    obj(v, "options").insert("step".into(), json!(1e-12));
+                    obj(v, "options").insert("end_time".into(), json!(1e4));
+                    "1e16 steps"
+                }
+            };
+            ("giant size", what.to_string())
+        }
+        2 => {
+            let nodes = names_of(v, "nodes");
+            let elems: Vec<(String, String)> = v
+                .get("elements")
+                .and_then(Value::as_array)
+                .map(|a| {
+                    a.iter()
+                        .filter_map(|e| {
+                            Some((
+                                e.get("name")?.as_str()?.to_string(),
+                                e.get("type")?.as_str()?.to_string(),
+                            ))
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+            let what = match rng.below(5) {
+                0 if !elems.is_empty() => {
+                    // A node named like an element, with a component like its channel suffix.
+                    let (name, _) = rng.pick(&elems).clone();
+                    let comp = *rng.pick(&["force", "z", "deflection", "g1"]);
+                    arr(v, "nodes").push(json!({"name": name, "components": [comp]}));
+                    format!("node {name} beside element {name}, component {comp}")
+                }
+                1 if !nodes.is_empty() => {
+                    let n = rng.pick(&nodes).clone();
+                    let g = names_of(v, "guideways")
+                        .first()
+                        .cloned()
+                        .unwrap_or("line".into());
+                    let outputs = obj(v, "outputs");
+                    let p = outputs.entry("probes").or_insert_with(|| json!([]));
+                    if let Some(p) = p.as_array_mut() {
+                        p.push(json!({"name": n, "guideway": g, "x": 1.0}));
+                    }
+                    format!("probe named like node {n}")
+                }
+                2 if !nodes.is_empty() => {
+                    let n = rng.pick(&nodes).clone();
+                    let outputs = obj(v, "outputs");
+                    let c = outputs.entry("comfort").or_insert_with(|| json!([]));
+                    if let Some(c) = c.as_array_mut() {
+                        c.push(json!({"name": n, "channel": format!("{n}.z.acc")}));
+                    }
+                    format!("meter named like node {n}")
+                }
+                3 if elems.len() >= 2 => {
+                    let (a, _) = elems[0].clone();
+                    let i = 1 + rng.below(elems.len() - 1);
+                    let els = arr(v, "elements");
+                    if let Some(e) = els.iter_mut().filter(|e| e.get("name").is_some()).nth(i) {
+                        e["name"] = json!(a);
+                    }
+                    format!("duplicate element name {a}")
+                }
+                _ => {
+                    // A name used by two kinds of thing (node / element / probe / meter / fmi).
+                    let all: Vec<String> = nodes
+                        .iter()
+                        .cloned()
+                        .chain(elems.iter().map(|e| e.0.clone()))
+                        .collect();
+                    let n = if all.is_empty() {
+                        "n".to_string()
+                    } else {
+                        rng.pick(&all).clone()
+                    };
+                    let fmi = obj(v, "fmi");
+                    let i = fmi.entry("inputs").or_insert_with(|| json!([]));
+                    if let Some(i) = i.as_array_mut() {
+                        i.push(json!({"type": "displacement", "name": n, "dof": format!("{n}.z")}));
+                    }
+                    format!("fmi input named {n}")
+                }
+            };
+            ("name collision", what)
+        }
+        _ => {
+            let s = hostile_string(rng);
+            // Titles and descriptions (free text) most often: those can load and reach the XML.
+            let mut targets: Vec<Vec<Step>> = vec![vec![Step::Key("title".into())]];
+            let mut paths = Vec::new();
+            all_paths(v, &mut Vec::new(), &mut paths);
+            let (free, names): (Vec<_>, Vec<_>) = paths
+                .into_iter()
+                .filter(|p| {
+                    matches!(p.last(), Some(Step::Key(k)) if k == "name" || k == "title" || k == "description")
+                })
+                .partition(|p| !matches!(p.last(), Some(Step::Key(k)) if k == "name"));
+            targets.extend(free);
+            let p = if rng.chance(0.6) || names.is_empty() {
+                rng.pick(&targets).clone()
+            } else {
+                rng.pick(&names).clone()
+            };
+            let what = format!("{p:?} = {s:?}");
+            if p.len() == 1 {
+                if let Some(m) = v.as_object_mut() {
+                    m.insert("title".into(), Value::String(s));
+                }
+            } else if let Some(slot) = at_mut(v, &p) {
+                *slot = Value::String(s);
+            }
+            // A description where the fmi section allows one, so the XML sees free text too.
+            if rng.chance(0.3) {
+                let d = hostile_string(rng);
+                if let Some(ps) = v
+                    .pointer_mut("/fmi/parameters")
+                    .and_then(Value::as_array_mut)
+                {
+                    if let Some(p) = ps.first_mut() {
+                        p["description"] = Value::String(d);
+                    }
+                }
+            }
+            ("hostile chars", what)
+        }
+    }
 }

@@ -158,6 +158,7 @@ fn one_case(file: &std::path::Path) -> i32 {
                     | harness::Outcome::BadError { .. }
                     | harness::Outcome::NaN { .. }
                     | harness::Outcome::Hang { .. }
+                    | harness::Outcome::Unsafe { .. }
             ))
         }
         _ => 1,
