@@ -502,7 +502,15 @@ impl Simulation {
         };
         sim.state.t = sim.model.options.start_time;
         sim.sys.keep_last_accel(!sim.meters.is_empty());
-        sim.find_feedthrough(first_input, n_in)?;
+        // The probe runs at load, at a made-up state: a non-finite output there is the model's
+        // fault and must be located like any other load error (file and JSON path).
+        sim.find_feedthrough(first_input, n_in).map_err(|e| {
+            ModelError::new(
+                file,
+                "$.fmi.outputs",
+                format!("not finite at a test state near rest (finding which outputs depend directly on inputs): {e}"),
+            )
+        })?;
         sim.check_stability();
         Ok(sim)
     }

@@ -7,8 +7,10 @@
 //! - `known_*`: minimal reproducers of the violations the harness found, ignored until fixed.
 //!
 //! The property is independent of the code under test: it is the contract of
-//! `Simulation::from_json_str` (every error a located `guideway::Error`, never a panic), and of
-//! `sample()` (no NaN unless an error was returned).
+//! `Simulation::from_json_str` (every error a located `guideway::Error`, never a panic), of
+//! `sample()` (no NaN unless an error was returned), and (issue 11) of what a loaded model may
+//! ask for: plots inside the output folder and not on the program's own files, unique channel
+//! names, a modelDescription.xml that parses with its text intact, a bounded run.
 
 #[allow(dead_code)]
 #[path = "../src/bin/fuzz_model/harness.rs"]
@@ -25,7 +27,8 @@ fn repo() -> PathBuf {
 }
 
 /// Short deterministic pass: 8000 cases in release (about 2 s on one core; `cargo test --release
-/// --test fuzz_model`), 400 in a debug build (kept to a few seconds). FUZZ_CASES raises the
+/// --test fuzz_model`), 400 in a debug build (kept to a few seconds); every attack class of
+/// issue 11 must be made and some of each must load. FUZZ_CASES raises the
 /// count; the seed is fixed (FUZZ_SEED overrides it) so that a failure reproduces.
 #[test]
 fn short_fuzz_pass() {
@@ -168,6 +171,28 @@ fn giant_chains_load_or_are_refused_quickly() {
             t0.elapsed() < Duration::from_secs(20),
             "{init}: {:?}",
             t0.elapsed()
+        );
+    }
+}
+
+/// Found by the long pass of issue 11 (seed 1, 1,000,000 cases): the load-time probe for
+/// direct feedthrough (fmi inputs and outputs) met a non-finite output (a 1e308 m span, a
+/// subnormal mass) and returned an integrator error without the file or a JSON path.
+#[test]
+fn feedthrough_probe_error_at_load_is_located() {
+    let subnormal_mass = json!({"units": "SI",
+        "nodes": [{"name": "body", "components": ["z"]}, {"name": "axle", "components": ["z"]}],
+        "elements": [{"type": "mass", "node": "body", "mass": 1e-320}, {"type": "mass", "node": "axle", "mass": 40.0}],
+        "fmi": {"inputs": [{"type": "actuator", "name": "u_act", "a": {"node": "axle"}, "direction": "z"}]}});
+    let long_span = json!({"units": "SI",
+        "nodes": [{"name": "deck", "modes": 2}, {"name": "wall", "components": ["y"]}],
+        "elements": [{"type": "span", "name": "deck", "node": "deck", "length": 1e308, "EI": 2e9, "mass_per_length": 2000.0}],
+        "fmi": {"inputs": [{"type": "displacement", "name": "wall_y", "dof": "wall.y"}], "outputs": ["deck.midspan"]}});
+    for m in [subnormal_mass, long_span] {
+        let o = outcome(&m.to_string(), false);
+        assert!(
+            matches!(o, harness::Outcome::Ok { .. } | harness::Outcome::Error),
+            "{o:?}"
         );
     }
 }
