@@ -558,7 +558,7 @@ pub fn check_loaded(sim: &Simulation) -> Option<String> {
     let o = &sim.model().options;
     let span = o.end_time - o.start_time;
     let steps = span / o.step;
-    if !(steps <= guideway::limits::MAX_STEPS) {
+    if steps.is_nan() || steps > guideway::limits::MAX_STEPS {
         return Some(format!(
             "run of {steps:e} steps accepted (end_time {:e}, step {:e})",
             o.end_time, o.step
@@ -566,7 +566,7 @@ pub fn check_loaded(sim: &Simulation) -> Option<String> {
     }
     let interval = sim.model().outputs.interval.unwrap_or(o.step).max(o.step);
     let bytes = (span / interval + 1.0) * (sim.channels().len() as f64 + 1.0) * 8.0;
-    if !(bytes <= guideway::limits::MAX_OUTPUT_BYTES) {
+    if bytes.is_nan() || bytes > guideway::limits::MAX_OUTPUT_BYTES {
         return Some(format!(
             "recording of {bytes:e} bytes accepted (interval {interval:e}, {} channels)",
             sim.channels().len()
