@@ -1,25 +1,10 @@
 //! The command-line program as a user runs it: results, plots, the state file (the paper's punch
 //! option), errors that name the file, the JSON path and the value.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::PathBuf;
 
-fn gw() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_guideway"))
-}
-
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join(name)
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("guideway-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+mod common;
+use common::{example, gw, tmp};
 
 #[test]
 fn simulate_writes_results_plots_and_summary() {

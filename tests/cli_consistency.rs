@@ -2,24 +2,10 @@
 //! restart from a state file continues at the file's time, the step actually used is reported.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn gw() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_guideway"))
-}
-
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join(name)
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("guideway-cc-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+mod common;
+use common::{example, gw, tmp};
 
 fn run(args: &[&str]) -> Output {
     gw().args(args).output().unwrap()

@@ -37,6 +37,9 @@ use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
+mod common;
+use common::{root, runtime};
+
 const OK: fmi2Status = fmi2Status_fmi2OK;
 const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
 const ERROR: fmi2Status = fmi2Status_fmi2Error;
@@ -117,27 +120,6 @@ api!(
     GetBooleanStatus: fmi2GetBooleanStatusTYPE,
     GetStringStatus: fmi2GetStringStatusTYPE,
 );
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The cdylib cargo built next to this test binary's directory (target/<profile>/).
-fn runtime() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let p = exe
-        .parent()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .join("libguideway.so");
-    assert!(
-        p.is_file(),
-        "{} missing: run `cargo build --lib`",
-        p.display()
-    );
-    p
-}
 
 /// Export `model` once per process (or take the FMU named by `env_var`: scripts/valgrind
 /// exports beforehand so that deflating is not run under memcheck).

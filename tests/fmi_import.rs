@@ -10,28 +10,10 @@ use fmi::traits::{FmiImport, FmiStatus};
 use guideway::sim::{Causality, Simulation};
 use std::path::{Path, PathBuf};
 
+mod common;
+use common::{root, runtime};
+
 const EXAMPLE: &str = "examples/problem2_elevated_guideway.json";
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The cdylib cargo built next to this test binary's directory (target/<profile>/).
-fn runtime() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let p = exe
-        .parent()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .join("libguideway.so");
-    assert!(
-        p.is_file(),
-        "{} missing: run `cargo build --lib` first",
-        p.display()
-    );
-    p
-}
 
 /// One export shared by the tests: deflating the debug-build library is the slow part.
 fn fmu() -> &'static Path {

@@ -9,22 +9,8 @@ use guideway::sim::Simulation;
 use serde_json::json;
 use std::path::PathBuf;
 
-/// The cdylib cargo built next to this test binary's directory (target/<profile>/).
-fn runtime() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let p = exe
-        .parent()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .join("libguideway.so");
-    assert!(
-        p.is_file(),
-        "{} missing: run `cargo build --release --lib` first",
-        p.display()
-    );
-    p
-}
+mod common;
+use common::runtime;
 
 /// Two masses on springs, with the time step exposed as a tunable parameter.
 fn model() -> serde_json::Value {

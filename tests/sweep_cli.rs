@@ -3,11 +3,10 @@
 //! and case lists that name a column twice.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn gw() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_guideway"))
-}
+mod common;
+use common::gw;
 
 fn run(args: &[&str]) -> Output {
     gw().args(args).output().unwrap()
