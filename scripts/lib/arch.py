@@ -16,20 +16,17 @@ import re
 import sys
 
 SRC = pathlib.Path(__file__).resolve().parents[2] / "src"
-# Bottom to top. A module may use its own layer's members only where listed in SAME_LAYER_OK, and
-# anything below. `error` and `units` are vocabulary used by every layer.
+# Bottom to top: a module may use the modules of lower layers only (layer 0's members each other).
 LAYERS = [
-    ["error", "units", "limits"],
-    ["model"],
-    ["guideway"],
-    ["dofs"],
+    ["error", "units", "limits"],  # vocabulary
+    ["integrators", "metrics"],  # generic numerics: know nothing of the model file
+    ["model"],  # the model file's types and checks
+    ["guideway", "dofs"],
     ["elements"],
     ["system"],
-    ["integrators"],
-    ["metrics"],
     ["output"],
-    ["interface"],
-    ["sim"],
+    ["interface"],  # FMI variable vocabulary shared by fmu and fmi2
+    ["sim"],  # the facade
     ["sweep", "fmu"],
     ["fmi2"],
     ["main", "bin"],
