@@ -1,4 +1,13 @@
-//! Typed errors. Every layer has its own enum; [`Error`] joins them.
+//! Typed errors: one enum per layer, in that layer's module, joined here.
+//!
+//! The rule: a layer's functions return its own enum (`fmu::ExportError`,
+//! `metrics::MetricsError`, ...), whose variants say what went wrong and carry the file, the
+//! value, the JSON path; [`Error`] has one `#[error(transparent)]` variant per layer enum with
+//! `#[from]`, so `?` lifts a layer's error into the crate's and its message reaches the user
+//! unchanged. Adding a layer enum takes that variant and an arm of [`Error::kind`] (and a
+//! `kind()` of its own when its variants differ): the match has no wildcard, so the compiler
+//! asks where a new error lands in an FMU's status instead of letting it default.
+//! This module names each layer's error type and nothing else of the layer.
 //!
 //! Model errors carry the file, the JSON path and the offending value so that a user can find the
 //! mistake without reading source code: `model.json: $.elements[3].k: must be > 0, got -1200`.
@@ -32,17 +41,35 @@ pub struct ModelError {
 }
 
 impl ModelError {
+    /// `message` is any text, or a lower layer's error (`Method::check`'s, a limit's) put at
+    /// its place in the model file.
     pub fn new(
         file: impl Into<String>,
         path: impl Into<String>,
-        message: impl Into<String>,
+        message: impl std::fmt::Display,
     ) -> Self {
         ModelError {
             file: file.into(),
             path: path.into(),
-            message: message.into(),
+            message: message.to_string(),
         }
     }
+}
+
+/// What a failure means for the caller that met it, whatever the layer. The FMI layer turns it
+/// into a status (fmi2Error or fmi2Discard, FMI 2.0 section 2.1.3) by an exhaustive match.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// The input is wrong (a model file, a value, a request, an export option): nothing ran,
+    /// the state is as before; fix the input.
+    Invalid,
+    /// A run did not get through (diverged, a Newton or step-size failure, too large to hold);
+    /// the state stays at the last successful step and a shorter step or other inputs may do.
+    RunFailed,
+    /// The state itself went bad (a non-finite number): restore a saved state or reset.
+    Broken,
+    /// A file could not be read or written.
+    Io,
 }
 
 /// Failures while integrating.
@@ -76,20 +103,50 @@ pub enum IntegratorError {
     Singular { what: String, t: f64 },
     /// A matrix or a run past a limit of [`crate::limits`]; the message has the figures.
     #[error("{0}")]
-    TooLarge(String),
+    TooLarge(crate::limits::LimitError),
     #[error("cannot go back in time: at t = {}, asked for {}", fmt_num(*.t), fmt_num(*.target))]
     Backwards { t: f64, target: f64 },
 }
 
-/// Everything that can go wrong in guideway.
+impl IntegratorError {
+    pub fn kind(&self) -> Kind {
+        match self {
+            IntegratorError::NonFinite { .. } => Kind::Broken,
+            IntegratorError::Diverged { .. }
+            | IntegratorError::NewtonFailed { .. }
+            | IntegratorError::StepTooSmall { .. }
+            | IntegratorError::SingularMass { .. }
+            | IntegratorError::Singular { .. }
+            | IntegratorError::TooLarge(_)
+            | IntegratorError::Backwards { .. } => Kind::RunFailed,
+        }
+    }
+}
+
+/// Everything that can go wrong in guideway: one variant per layer enum.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum Error {
     #[error(transparent)]
     Model(#[from] ModelError),
     #[error(transparent)]
     Integrator(#[from] IntegratorError),
+    #[error(transparent)]
+    Method(#[from] crate::integrators::MethodError),
+    #[error(transparent)]
+    Limit(#[from] crate::limits::LimitError),
+    #[error(transparent)]
+    Metrics(#[from] crate::metrics::MetricsError),
+    #[error(transparent)]
+    Output(#[from] crate::output::OutputError),
+    #[error(transparent)]
+    Export(#[from] crate::fmu::ExportError),
+    /// The FMI layer's test model (src/fmi2/mock.rs).
+    #[cfg(test)]
+    #[error(transparent)]
+    Mock(#[from] crate::fmi2::mock::MockError),
     #[error("{path}: {message}")]
     Io { path: PathBuf, message: String },
+    /// Untyped; going away as the layers that still use it get their own enum.
     #[error("{0}")]
     Usage(String),
 }
@@ -99,6 +156,23 @@ impl Error {
         Error::Io {
             path: path.into(),
             message: e.to_string(),
+        }
+    }
+
+    /// What this failure means for the caller (see [`Kind`]); the FMI layer's status comes from it.
+    pub fn kind(&self) -> Kind {
+        match self {
+            Error::Integrator(e) => e.kind(),
+            Error::Limit(_) => Kind::RunFailed,
+            Error::Model(_)
+            | Error::Method(_)
+            | Error::Metrics(_)
+            | Error::Output(_)
+            | Error::Export(_)
+            | Error::Usage(_) => Kind::Invalid,
+            #[cfg(test)]
+            Error::Mock(_) => Kind::Invalid,
+            Error::Io { .. } => Kind::Io,
         }
     }
 }

@@ -50,18 +50,51 @@ pub fn dense_bytes(n: usize) -> Option<u64> {
     (n as u64).checked_mul(n as u64)?.checked_mul(8)
 }
 
+/// A size or run length past a limit; the message has what was asked, the limit and what to
+/// do instead.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum LimitError {
+    #[error("{what} is a dense {n} x {n} matrix ({} bytes); the limit is {MAX_DENSE_DOFS} DOFs ({} bytes): {instead}",
+        dense_bytes(*.n).map_or_else(|| "more than 1.8e19".to_string(), |b| fmt_num(b as f64)),
+        fmt_num(dense_bytes(MAX_DENSE_DOFS).unwrap_or(0) as f64))]
+    Dense {
+        what: String,
+        n: usize,
+        instead: String,
+    },
+    #[error("{what} of {n} DOFs has a half bandwidth of {b} in its reverse Cuthill-McKee ordering: {} bytes and {} operations to factor; the limits are {} bytes and {} operations: {instead}",
+        fmt_num(band_bytes(*.n, *.b)), fmt_num(band_work(*.n, *.b)),
+        fmt_num(dense_budget()), fmt_num(MAX_BAND_WORK))]
+    Band {
+        what: String,
+        n: usize,
+        b: usize,
+        instead: String,
+    },
+    #[error("advancing from t = {} s to {} s takes {} steps of {} s; the limit is {} steps: use a larger options.step or a shorter communication step",
+        fmt_num(*.from), fmt_num(*.to), fmt_num(advance_steps(*.from, *.to, *.step)), fmt_num(*.step), fmt_num(MAX_STEPS))]
+    Advance { from: f64, to: f64, step: f64 },
+    #[error("{what} of {n} DOFs couples more than {} pairs of DOFs, too many for a banded solve; {instead}",
+        fmt_num(*.max_entries as f64))]
+    Pattern {
+        what: String,
+        n: usize,
+        max_entries: usize,
+        instead: String,
+    },
+}
+
 /// Refuse a dense n x n matrix above [`MAX_DENSE_DOFS`]: `what` says which matrix, `instead`
 /// what to use. The message carries the size, its bytes and the limit.
-pub fn check_dense(n: usize, what: &str, instead: &str) -> Result<(), String> {
+pub fn check_dense(n: usize, what: &str, instead: &str) -> Result<(), LimitError> {
     if n <= MAX_DENSE_DOFS {
         return Ok(());
     }
-    let bytes =
-        dense_bytes(n).map_or_else(|| "more than 1.8e19".to_string(), |b| fmt_num(b as f64));
-    Err(format!(
-        "{what} is a dense {n} x {n} matrix ({bytes} bytes); the limit is {MAX_DENSE_DOFS} DOFs ({} bytes): {instead}",
-        fmt_num(dense_bytes(MAX_DENSE_DOFS).unwrap_or(0) as f64)
-    ))
+    Err(LimitError::Dense {
+        what: what.into(),
+        n,
+        instead: instead.into(),
+    })
 }
 
 /// Most work of one banded LU, `n b^2` multiply-adds (about a minute).
@@ -74,22 +107,33 @@ pub fn max_pattern_entries(n: usize) -> usize {
     ((n as f64) * (2.0 * most_b + 1.0)).min(1e9) as usize
 }
 
+/// Bytes of the dense matrices' budget, the band's too.
+fn dense_budget() -> f64 {
+    dense_bytes(MAX_DENSE_DOFS).unwrap_or(0) as f64
+}
+
+/// Bytes of a band LU's storage, `n (3b + 1)` numbers.
+fn band_bytes(n: usize, b: usize) -> f64 {
+    n as f64 * (3.0 * b as f64 + 1.0) * 8.0
+}
+
+/// Multiply-adds of a band LU, `n b^2`.
+fn band_work(n: usize, b: usize) -> f64 {
+    n as f64 * (b as f64) * (b as f64)
+}
+
 /// Refuse a band matrix of `n` rows and half bandwidth `b` whose storage (`n (3b + 1)`
 /// numbers) passes the dense budget or whose LU passes [`MAX_BAND_WORK`].
-pub fn check_band(n: usize, b: usize, what: &str, instead: &str) -> Result<(), String> {
-    let budget = dense_bytes(MAX_DENSE_DOFS).unwrap_or(0) as f64;
-    let bytes = n as f64 * (3.0 * b as f64 + 1.0) * 8.0;
-    let work = n as f64 * (b as f64) * (b as f64);
-    if bytes <= budget && work <= MAX_BAND_WORK {
+pub fn check_band(n: usize, b: usize, what: &str, instead: &str) -> Result<(), LimitError> {
+    if band_bytes(n, b) <= dense_budget() && band_work(n, b) <= MAX_BAND_WORK {
         return Ok(());
     }
-    Err(format!(
-        "{what} of {n} DOFs has a half bandwidth of {b} in its reverse Cuthill-McKee ordering: {} bytes and {} operations to factor; the limits are {} bytes and {} operations: {instead}",
-        fmt_num(bytes),
-        fmt_num(work),
-        fmt_num(budget),
-        fmt_num(MAX_BAND_WORK)
-    ))
+    Err(LimitError::Band {
+        what: what.into(),
+        n,
+        b,
+        instead: instead.into(),
+    })
 }
 
 /// What a run of `simulate` will take.
@@ -208,21 +252,17 @@ pub fn check_run(
     Ok(size)
 }
 
+fn advance_steps(from: f64, to: f64, step: f64) -> f64 {
+    ((to - from) / step).ceil()
+}
+
 /// Refuse one `advance_to` of more than [`MAX_STEPS`] steps (an FMU master's doStep, whatever
 /// the experiment said).
-pub fn check_advance(from: f64, to: f64, step: f64) -> Result<(), String> {
-    let steps = ((to - from) / step).ceil();
-    if steps <= MAX_STEPS {
+pub fn check_advance(from: f64, to: f64, step: f64) -> Result<(), LimitError> {
+    if advance_steps(from, to, step) <= MAX_STEPS {
         return Ok(());
     }
-    Err(format!(
-        "advancing from t = {} s to {} s takes {} steps of {} s; the limit is {} steps: use a larger options.step or a shorter communication step",
-        fmt_num(from),
-        fmt_num(to),
-        fmt_num(steps),
-        fmt_num(step),
-        fmt_num(MAX_STEPS)
-    ))
+    Err(LimitError::Advance { from, to, step })
 }
 
 #[cfg(test)]
@@ -273,7 +313,9 @@ mod tests {
         assert_eq!(dense_bytes(100_000), Some(80_000_000_000));
         assert_eq!(dense_bytes(usize::MAX), None);
         assert!(check_dense(MAX_DENSE_DOFS, "m", "x").is_ok());
-        let e = check_dense(100_000, "the static Jacobian", "use rk4").unwrap_err();
+        let e = check_dense(100_000, "the static Jacobian", "use rk4")
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("100000 x 100000") && e.contains("8e10 bytes"),
             "{e}"

@@ -1380,10 +1380,12 @@ fn static_band(
     let pattern = sys.jacobian_pattern(t, max_entries);
     sys.invalidate_all();
     let adj = pattern?.ok_or_else(|| {
-        IntegratorError::TooLarge(format!(
-            "the Jacobian of the static equilibrium solve of {n} DOFs couples more than {} pairs of DOFs, too many for a banded solve; {STATIC_INSTEAD}",
-            crate::limits::fmt_num(max_entries as f64)
-        ))
+        IntegratorError::TooLarge(crate::limits::LimitError::Pattern {
+            what: STATIC_JACOBIAN.into(),
+            n,
+            max_entries,
+            instead: STATIC_INSTEAD.into(),
+        })
     })?;
     let perm = crate::system::banded::rcm(&adj);
     let b = crate::system::banded::bandwidth(&adj, &perm);

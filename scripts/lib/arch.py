@@ -93,6 +93,10 @@ def graph():
     for p in files():
         me = top(p)
         text = strip(p.read_text())
+        if me == "error":
+            # The join (src/error.rs): it names every layer's error enum, `crate::X::YError`,
+            # and nothing else of a layer; those names are not a dependency on the layer.
+            text = re.sub(r"\bcrate::(?:\w+::)+\w*Error\b", "", text)
         used = set(re.findall(r"\bcrate::(\w+)", text))
         # `use crate::{a, b::c}` groups
         for grp in re.findall(r"\bcrate::\{([^;]*?)\};", text, re.S):

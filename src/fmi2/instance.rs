@@ -447,17 +447,15 @@ impl<M: FmuModel> Instance<M> {
             }
             Err(e) => {
                 self.last_successful_time = self.model.time();
-                if let crate::Error::Integrator(crate::error::IntegratorError::NonFinite {
-                    ..
-                }) = e
-                {
-                    Err(FmiError::error(format!("step {t} -> {target} failed: {e}")))
-                } else {
-                    self.machine = State::StepFailed;
-                    Err(FmiError::discard(format!(
-                        "step {t} -> {target} failed at t = {}: {e}",
-                        self.last_successful_time
-                    )))
+                match step_status(&e) {
+                    Status::Discard => {
+                        self.machine = State::StepFailed;
+                        Err(FmiError::discard(format!(
+                            "step {t} -> {target} failed at t = {}: {e}",
+                            self.last_successful_time
+                        )))
+                    }
+                    _ => Err(FmiError::error(format!("step {t} -> {target} failed: {e}"))),
                 }
             }
         }
@@ -508,6 +506,17 @@ impl<M: FmuModel> Instance<M> {
     pub fn deserialize_state(&self, bytes: &[u8]) -> Result<Saved<M::State>, FmiError> {
         let payload = blob::decode(&self.guid, bytes).map_err(blob_error)?;
         blob::from_payload(payload).map_err(blob_error)
+    }
+}
+
+/// The status of a doStep the engine could not complete (FMI 2.0 section 4.2.2): fmi2Discard
+/// when the state is intact at the last successful time (the master may retry shorter or stop),
+/// fmi2Error when the state itself is broken (it must reset or restore a saved state).
+fn step_status(e: &crate::Error) -> Status {
+    use crate::error::Kind;
+    match e.kind() {
+        Kind::Broken => Status::Error,
+        Kind::RunFailed | Kind::Invalid | Kind::Io => Status::Discard,
     }
 }
 

@@ -20,6 +20,19 @@ pub const VR_A: usize = 6;
 /// Internal step of the mock's RK4 (s).
 pub const H_INT: f64 = 1e-3;
 
+/// The mock's refusals (the engine's own come from its variable table).
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum MockError {
+    #[error("vr {vr} not settable")]
+    NotSettable { vr: usize },
+    #[error("unknown vr {vr}")]
+    UnknownVr { vr: usize },
+    #[error("bad input derivative (vr {vr}, order {order})")]
+    InputDerivative { vr: usize, order: u32 },
+    #[error("no derivative (vr {vr})")]
+    NoDerivative { vr: usize },
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MockState {
     t: f64,
@@ -167,7 +180,7 @@ impl FmuModel for Mock {
                     t_set: self.s.t,
                 }
             }
-            _ => return Err(Error::Usage(format!("vr {vr} not settable"))),
+            _ => return Err(MockError::NotSettable { vr }.into()),
         }
         Ok(())
     }
@@ -178,12 +191,12 @@ impl FmuModel for Mock {
             VR_X => self.s.x,
             VR_V => self.s.v,
             VR_A => self.accel(self.s.t, self.s.x, self.s.v),
-            _ => return Err(Error::Usage(format!("unknown vr {vr}"))),
+            _ => return Err(MockError::UnknownVr { vr }.into()),
         })
     }
     fn set_input_derivative(&mut self, vr: usize, order: u32, value: f64) -> crate::Result<()> {
         if vr != VR_U || order != 1 {
-            return Err(Error::Usage("bad input derivative".into()));
+            return Err(MockError::InputDerivative { vr, order }.into());
         }
         self.s.u = InputValue {
             value: self.u_at(self.s.t),
@@ -196,7 +209,7 @@ impl FmuModel for Mock {
         match vr {
             VR_X => Ok(self.s.v),
             VR_V => Ok(self.accel(self.s.t, self.s.x, self.s.v)),
-            _ => Err(Error::Usage("no derivative".into())),
+            _ => Err(MockError::NoDerivative { vr }.into()),
         }
     }
     fn initialize(&mut self, start_time: f64) -> crate::Result<()> {

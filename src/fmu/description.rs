@@ -95,6 +95,25 @@ pub fn is_structured_name(name: &str) -> bool {
         })
 }
 
+/// A variable whose start value the modelDescription cannot declare.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[error("variable {variable}: start value {value} is not finite")]
+pub struct StartNotFinite {
+    pub variable: String,
+    pub value: f64,
+}
+
+impl StartNotFinite {
+    /// The export error, naming the model file.
+    pub fn in_model(self, model: &std::path::Path) -> super::ExportError {
+        super::ExportError::StartNotFinite {
+            model: model.to_path_buf(),
+            variable: self.variable,
+            value: self.value,
+        }
+    }
+}
+
 impl ModelDescription {
     /// The description of a model with these variables. Fails on a non-finite start value.
     pub fn new(
@@ -104,7 +123,7 @@ impl ModelDescription {
         system: UnitSystem,
         vars: &[Variable],
         experiment: Experiment,
-    ) -> Result<ModelDescription, String> {
+    ) -> Result<ModelDescription, StartNotFinite> {
         let mut units: Vec<UnitDef> = Vec::new();
         let mut types: Vec<SimpleType> = Vec::new();
         let mut variables = Vec::with_capacity(vars.len());
@@ -127,10 +146,10 @@ impl ModelDescription {
             };
             if let Some(s) = start {
                 if !s.is_finite() {
-                    return Err(format!(
-                        "variable {}: start value {s} is not finite",
-                        v.name
-                    ));
+                    return Err(StartNotFinite {
+                        variable: v.name.clone(),
+                        value: s,
+                    });
                 }
             }
             let variability = match v.causality {

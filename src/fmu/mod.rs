@@ -6,8 +6,11 @@
 //! which fmi2Instantiate checks.
 
 pub mod description;
+pub mod error;
 pub mod ssp;
 pub mod xml;
+
+pub use error::{ExportError, SspError};
 
 use crate::error::{Error, Result};
 use crate::fmi2::sim_model::MODEL_FILE;
@@ -93,7 +96,7 @@ pub fn model_description_xml(model_path: &Path, model_identifier: Option<&str>) 
         sim.variables(),
         sim.experiment(),
     )
-    .map_err(|m| Error::Usage(format!("{}: {m}", model_path.display())))?;
+    .map_err(|e| e.in_model(model_path))?;
     Ok(md.to_xml())
 }
 
@@ -108,9 +111,7 @@ pub fn export_with_runtime(
     let id = match model_identifier {
         Some(id) if is_c_identifier(id) => id.to_string(),
         Some(id) => {
-            return Err(Error::Usage(format!(
-                "model identifier {id:?} is not a C identifier ([A-Za-z_][A-Za-z0-9_]*)"
-            )))
+            return Err(ExportError::NotCIdentifier { id: id.into() }.into())
         }
         None => default_identifier(model_path),
     };
@@ -148,7 +149,7 @@ pub fn export_with_runtime(
         sim.variables(),
         sim.experiment(),
     )
-    .map_err(|m| Error::Usage(format!("{}: {m}", model_path.display())))?;
+    .map_err(|e| e.in_model(model_path))?;
     let lib = std::fs::read(runtime).map_err(|e| {
         Error::io(
             runtime,
@@ -219,11 +220,7 @@ pub const MAX_IDENTIFIER: usize = 200;
 
 fn check_identifier_length(id: &str) -> Result<()> {
     if id.len() > MAX_IDENTIFIER {
-        return Err(Error::Usage(format!(
-            "model identifier \"{}...\" is {} bytes long; at most {MAX_IDENTIFIER} (it names the FMU's binary, binaries/{PLATFORM}/<id>.so, and a file name is at most 255 bytes)",
-            &id[..32],
-            id.len()
-        )));
+        return Err(ExportError::IdentifierTooLong { id: id.into() }.into());
     }
     Ok(())
 }
@@ -360,22 +357,20 @@ pub fn find_runtime() -> Result<PathBuf> {
         return if p.is_file() {
             Ok(p)
         } else {
-            Err(Error::Usage(format!(
-                "{RUNTIME_ENV}={} is not a file",
-                p.display()
-            )))
+            Err(ExportError::RuntimeNotAFile { path: p }.into())
         };
     }
     let exe = std::env::current_exe()
-        .map_err(|e| Error::Usage(format!("cannot locate the running executable: {e}")))?;
+        .map_err(|e| ExportError::NoExecutable {
+            message: e.to_string(),
+        })?;
     let dir = exe.parent().map(Path::to_path_buf).unwrap_or_default();
     let candidates = [dir.join(RUNTIME_FILE), dir.join("..").join(RUNTIME_FILE)];
-    candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| {
-        Error::Usage(format!(
-            "the FMU runtime library {RUNTIME_FILE} is not next to {} (nor set in {RUNTIME_ENV}); build it with `cargo build --release --lib`",
-            exe.display()
-        ))
-    })
+    candidates
+        .iter()
+        .find(|p| p.is_file())
+        .cloned()
+        .ok_or_else(|| ExportError::NoRuntime { exe }.into())
 }
 
 /// documentation/index.html: the variables with causality, unit and description.

@@ -8,6 +8,7 @@
 
 use super::description::num;
 use super::xml::Element;
+use super::error::SspError;
 use crate::error::{Error, Result};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
@@ -71,9 +72,7 @@ pub struct FmuVariable {
 pub fn parse_endpoint(s: &str) -> Result<(String, String)> {
     match s.split_once('.') {
         Some((c, v)) if !c.is_empty() && !v.is_empty() => Ok((c.to_string(), v.to_string())),
-        _ => Err(Error::Usage(format!(
-            "\"{s}\": expected COMPONENT.VARIABLE"
-        ))),
+        _ => Err(SspError::Endpoint { text: s.into() }.into()),
     }
 }
 
@@ -183,138 +182,165 @@ pub struct SspReport {
 }
 
 /// What can be refused before any FMU is read: component names, non-finite numbers.
-fn check_system(system: &SspSystem) -> Result<()> {
+fn check_system(system: &SspSystem) -> Result<(), SspError> {
     let mut names = std::collections::BTreeSet::new();
     for c in &system.components {
         // The model's one name rule: the name is also the `source` entry `resources/NAME.fmu`
         // (a URI reference and a zip path) and an XML attribute.
         if !crate::model::names::is_name(&c.name) {
-            return Err(Error::Usage(format!(
-                "component name {:?} ({}): use an ASCII letter or '_', then letters, digits and '_' ({})",
-                c.name,
-                c.fmu.display(),
-                crate::model::names::NAME_PATTERN
-            )));
+            return Err(SspError::ComponentName {
+                name: c.name.clone(),
+                fmu: c.fmu.clone(),
+            });
         }
         if !names.insert(&c.name) {
-            return Err(Error::Usage(format!(
-                "component name \"{}\" is given twice",
-                c.name
-            )));
+            return Err(SspError::ComponentTwice {
+                name: c.name.clone(),
+            });
         }
     }
     for p in &system.parameters {
         if !p.value.is_finite() {
-            return Err(Error::Usage(format!(
-                "{}.{} = {}: a parameter value must be finite",
-                p.component, p.variable, p.value
-            )));
+            return Err(SspError::ParameterNotFinite {
+                component: p.component.clone(),
+                variable: p.variable.clone(),
+                value: p.value,
+            });
         }
     }
     if let Some((start, stop)) = system.experiment {
         if !start.is_finite() || stop.is_some_and(|t| !t.is_finite() || t <= start) {
-            return Err(Error::Usage(format!(
-                "stop time {}: must be finite and after the start time {start}",
-                stop.map_or("none".to_string(), |t| t.to_string())
-            )));
+            return Err(SspError::StopTime { start, stop });
         }
     }
     if let Some(h) = system.step_size {
         if !(h.is_finite() && h > 0.0) {
-            return Err(Error::Usage(format!(
-                "step size {h}: must be finite and > 0"
-            )));
+            return Err(SspError::StepSize { step: h });
         }
     }
     Ok(())
 }
 
+/// The components of a system with their variables (same order), looked up by name.
+struct Lookup<'a> {
+    system: &'a SspSystem,
+    vars: &'a [Vec<FmuVariable>],
+}
+
+impl<'a> Lookup<'a> {
+    fn component(&self, name: &str) -> Result<usize, SspError> {
+        self.system
+            .components
+            .iter()
+            .position(|c| c.name == name)
+            .ok_or_else(|| SspError::UnknownComponent { name: name.into() })
+    }
+
+    fn variable(&self, k: usize, name: &str) -> Result<&'a FmuVariable, SspError> {
+        self.vars[k]
+            .iter()
+            .find(|v| v.name == name)
+            .ok_or_else(|| SspError::NoVariable {
+                component: self.system.components[k].name.clone(),
+                fmu: self.system.components[k].fmu.clone(),
+                variable: name.into(),
+            })
+    }
+
+    /// The ssd:Connection of each connection, refused unless output to input of one type.
+    fn connections(&self) -> Result<Vec<Element>, SspError> {
+        let mut connections = Vec::new();
+        for c in &self.system.connections {
+            let (a, b) = (
+                self.component(&c.from_component)?,
+                self.component(&c.to_component)?,
+            );
+            let (va, vb) = (
+                self.variable(a, &c.from_variable)?,
+                self.variable(b, &c.to_variable)?,
+            );
+            if va.causality != "output" && va.causality != "calculatedParameter" {
+                return Err(SspError::NotAnOutput {
+                    component: c.from_component.clone(),
+                    variable: c.from_variable.clone(),
+                    causality: va.causality.clone(),
+                });
+            }
+            if vb.causality != "input" {
+                return Err(SspError::NotAnInput {
+                    component: c.to_component.clone(),
+                    variable: c.to_variable.clone(),
+                    causality: vb.causality.clone(),
+                });
+            }
+            if va.ty != vb.ty {
+                return Err(SspError::Types {
+                    from_component: c.from_component.clone(),
+                    from_variable: c.from_variable.clone(),
+                    from_type: va.ty.clone(),
+                    to_component: c.to_component.clone(),
+                    to_variable: c.to_variable.clone(),
+                    to_type: vb.ty.clone(),
+                });
+            }
+            connections.push(
+                Element::new("ssd:Connection")
+                    .attr("startElement", &c.from_component)
+                    .attr("startConnector", &c.from_variable)
+                    .attr("endElement", &c.to_component)
+                    .attr("endConnector", &c.to_variable),
+            );
+        }
+        Ok(connections)
+    }
+
+    /// The ssv:Parameter elements of each component (same order as the components).
+    fn bindings(&self) -> Result<Vec<Vec<Element>>, SspError> {
+        let mut bound: Vec<Vec<Element>> = vec![Vec::new(); self.system.components.len()];
+        for p in &self.system.parameters {
+            let k = self.component(&p.component)?;
+            let v = self.variable(k, &p.variable)?;
+            if v.causality != "parameter" && v.causality != "input" {
+                return Err(SspError::NotSettable {
+                    component: p.component.clone(),
+                    variable: p.variable.clone(),
+                    causality: v.causality.clone(),
+                });
+            }
+            let (tag, value) = match v.ty.as_str() {
+                "Real" => ("ssv:Real", num(p.value)),
+                "Integer" if p.value.fract() == 0.0 => {
+                    ("ssv:Integer", format!("{}", p.value as i64))
+                }
+                "Boolean" if p.value == 0.0 || p.value == 1.0 => (
+                    "ssv:Boolean",
+                    (if p.value == 1.0 { "true" } else { "false" }).to_string(),
+                ),
+                other => {
+                    return Err(SspError::BadValue {
+                        component: p.component.clone(),
+                        variable: p.variable.clone(),
+                        ty: other.into(),
+                        value: p.value,
+                    })
+                }
+            };
+            bound[k].push(
+                Element::new("ssv:Parameter")
+                    .attr("name", &p.variable)
+                    .child(Element::new(tag).attr("value", value)),
+            );
+        }
+        Ok(bound)
+    }
+}
+
 /// The SystemStructure.ssd of `system`, given each component's variables (same order).
 pub fn system_structure(system: &SspSystem, vars: &[Vec<FmuVariable>]) -> Result<String> {
     check_system(system)?;
-    let find = |comp: &str| -> Result<usize> {
-        system
-            .components
-            .iter()
-            .position(|c| c.name == comp)
-            .ok_or_else(|| Error::Usage(format!("unknown component \"{comp}\"")))
-    };
-    let var = |k: usize, name: &str| -> Result<&FmuVariable> {
-        vars[k].iter().find(|v| v.name == name).ok_or_else(|| {
-            Error::Usage(format!(
-                "component \"{}\" ({}) has no variable \"{name}\"",
-                system.components[k].name,
-                system.components[k].fmu.display()
-            ))
-        })
-    };
-    let mut connections = Vec::new();
-    for c in &system.connections {
-        let (a, b) = (find(&c.from_component)?, find(&c.to_component)?);
-        let (va, vb) = (var(a, &c.from_variable)?, var(b, &c.to_variable)?);
-        if va.causality != "output" && va.causality != "calculatedParameter" {
-            return Err(Error::Usage(format!(
-                "{}.{} is a{} {}, not an output",
-                c.from_component,
-                c.from_variable,
-                if va.causality.starts_with(['a', 'e', 'i', 'o', 'u']) {
-                    "n"
-                } else {
-                    ""
-                },
-                va.causality
-            )));
-        }
-        if vb.causality != "input" {
-            return Err(Error::Usage(format!(
-                "{}.{} is {}, not an input",
-                c.to_component, c.to_variable, vb.causality
-            )));
-        }
-        if va.ty != vb.ty {
-            return Err(Error::Usage(format!(
-                "{}.{} ({}) and {}.{} ({}) have different types",
-                c.from_component, c.from_variable, va.ty, c.to_component, c.to_variable, vb.ty
-            )));
-        }
-        connections.push(
-            Element::new("ssd:Connection")
-                .attr("startElement", &c.from_component)
-                .attr("startConnector", &c.from_variable)
-                .attr("endElement", &c.to_component)
-                .attr("endConnector", &c.to_variable),
-        );
-    }
-    let mut bound: Vec<Vec<Element>> = vec![Vec::new(); system.components.len()];
-    for p in &system.parameters {
-        let k = find(&p.component)?;
-        let v = var(k, &p.variable)?;
-        if v.causality != "parameter" && v.causality != "input" {
-            return Err(Error::Usage(format!(
-                "{}.{} is {}: only parameters and inputs take values",
-                p.component, p.variable, v.causality
-            )));
-        }
-        let (tag, value) = match v.ty.as_str() {
-            "Real" => ("ssv:Real", num(p.value)),
-            "Integer" if p.value.fract() == 0.0 => ("ssv:Integer", format!("{}", p.value as i64)),
-            "Boolean" if p.value == 0.0 || p.value == 1.0 => (
-                "ssv:Boolean",
-                (if p.value == 1.0 { "true" } else { "false" }).to_string(),
-            ),
-            other => {
-                return Err(Error::Usage(format!(
-                    "{}.{} ({other}) cannot take the value {}",
-                    p.component, p.variable, p.value
-                )))
-            }
-        };
-        bound[k].push(
-            Element::new("ssv:Parameter")
-                .attr("name", &p.variable)
-                .child(Element::new(tag).attr("value", value)),
-        );
-    }
+    let lookup = Lookup { system, vars };
+    let connections = lookup.connections()?;
+    let bound = lookup.bindings()?;
     let elements = system.components.iter().enumerate().map(|(k, c)| {
         let connectors: Vec<Element> = vars[k]
             .iter()

@@ -258,12 +258,12 @@ impl Method {
     }
 
     /// Check the parameters; the message names the field and the offending value.
-    pub fn check(&self) -> Result<(), String> {
-        let pos = |name: &str, x: f64| {
+    pub fn check(&self) -> Result<(), MethodError> {
+        let pos = |name: &'static str, x: f64| {
             if x.is_finite() && x > 0.0 {
                 Ok(())
             } else {
-                Err(format!("{name}: must be > 0, got {x}"))
+                Err(MethodError::new(name, "> 0", x))
             }
         };
         match *self {
@@ -272,7 +272,7 @@ impl Method {
                 if (1..=5).contains(&order) {
                     Ok(())
                 } else {
-                    Err(format!("order: must be in 1..=5, got {order}"))
+                    Err(MethodError::new("order", "in 1..=5", order as f64))
                 }
             }
             Method::Newmark { gamma, beta } => {
@@ -281,21 +281,21 @@ impl Method {
                 if beta.is_finite() && beta >= 0.0 {
                     Ok(())
                 } else {
-                    Err(format!("beta: must be >= 0, got {beta}"))
+                    Err(MethodError::new("beta", ">= 0", beta))
                 }
             }
             Method::Hht { alpha } => {
                 if (-1.0 / 3.0..=0.0).contains(&alpha) {
                     Ok(())
                 } else {
-                    Err(format!("alpha: must be in [-1/3, 0], got {alpha}"))
+                    Err(MethodError::new("alpha", "in [-1/3, 0]", alpha))
                 }
             }
             Method::GeneralizedAlpha { rho_inf } => {
                 if (0.0..=1.0).contains(&rho_inf) {
                     Ok(())
                 } else {
-                    Err(format!("rho_inf: must be in [0, 1], got {rho_inf}"))
+                    Err(MethodError::new("rho_inf", "in [0, 1]", rho_inf))
                 }
             }
             Method::DormandPrince {
@@ -306,7 +306,7 @@ impl Method {
             } => {
                 pos("rtol", rtol)?;
                 if !(atol.is_finite() && atol >= 0.0) {
-                    return Err(format!("atol: must be >= 0, got {atol}"));
+                    return Err(MethodError::new("atol", ">= 0", atol));
                 }
                 if let Some(h) = h_init {
                     pos("h_init", h)?;
@@ -317,5 +317,23 @@ impl Method {
                 Ok(())
             }
         }
+    }
+}
+
+/// A method parameter out of its range: `{field}: must be {rule}, got {value}`.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[error("{field}: must be {rule}, got {value}")]
+pub struct MethodError {
+    /// The parameter's JSON key (`beta`, `order`).
+    pub field: &'static str,
+    /// The range it must be in (`>= 0`, `in 1..=5`).
+    pub rule: &'static str,
+    /// What was given (an order as a number: exact for any order the type holds below 2^53).
+    pub value: f64,
+}
+
+impl MethodError {
+    fn new(field: &'static str, rule: &'static str, value: f64) -> Self {
+        MethodError { field, rule, value }
     }
 }

@@ -16,7 +16,6 @@ pub mod meter;
 pub mod sperling;
 pub mod weighting;
 
-use crate::error::Error;
 use std::fmt::Write;
 use weighting::{Weighting, WeightingFilter};
 
@@ -93,7 +92,7 @@ pub fn mtvv(weighted: &[f64], dt: f64) -> f64 {
 }
 
 /// Frequency-weighted rms a_w of a record (m/s² in, m/s² out), filtered from zero state.
-pub fn weighted_rms(values: &[f64], dt: f64, w: Weighting) -> Result<f64, Error> {
+pub fn weighted_rms(values: &[f64], dt: f64, w: Weighting) -> Result<f64, MetricsError> {
     Ok(rms(&WeightingFilter::new(w, dt)?.filter(values)))
 }
 
@@ -157,7 +156,7 @@ pub fn channel_metrics(
     dt: f64,
     axis: Axis,
     unit_to_m: f64,
-) -> Result<ChannelMetrics, Error> {
+) -> Result<ChannelMetrics, MetricsError> {
     channel_metrics_with(values, dt, axis, axis.weighting(), unit_to_m)
 }
 
@@ -168,7 +167,7 @@ pub fn channel_metrics_with(
     axis: Axis,
     w: Weighting,
     unit_to_m: f64,
-) -> Result<ChannelMetrics, Error> {
+) -> Result<ChannelMetrics, MetricsError> {
     let a: Vec<f64> = values.iter().map(|v| v * unit_to_m).collect();
     let aw = WeightingFilter::new(w, dt)?.filter(&a);
     Ok(ChannelMetrics {
@@ -190,6 +189,175 @@ pub fn axis_of_channel(name: &str) -> Option<Axis> {
     Axis::parse(stem.rsplit('.').next()?)
 }
 
+/// What is wrong with a results CSV or a metric's input. The CSV variants name the row
+/// (1-based, the header is row 1) and the column.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum MetricsError {
+    #[error("results CSV is empty")]
+    Empty,
+    #[error("results CSV: first column must be `time`, got `{got}`")]
+    FirstColumn { got: String },
+    #[error("results CSV: row {row} has {cells} cells, header has {header}")]
+    Cells {
+        row: usize,
+        cells: usize,
+        header: usize,
+    },
+    #[error("results CSV: row {row}, column `{column}`: not a number: `{cell}`")]
+    NotANumber {
+        row: usize,
+        column: String,
+        cell: String,
+    },
+    #[error("results CSV: row {row}, column `{column}`: not a finite number: {value}")]
+    NotFinite {
+        row: usize,
+        column: String,
+        value: f64,
+    },
+    #[error("results CSV: need at least 2 rows, got {rows}")]
+    TooFewRows { rows: usize },
+    #[error("results CSV: time is not uniformly sampled (mean step {dt})")]
+    NotUniform { dt: f64 },
+    #[error("results CSV has no channel `{name}`")]
+    NoChannel { name: String },
+    #[error("channel `{name}`: cannot tell its axis (x, y, z) from the name; give one")]
+    NoAxis { name: String },
+    #[error("results CSV: no acceleration channels (names ending in `.acc` with component x, y or z)")]
+    NoAccelerationChannels,
+    #[error("results CSV: column `{column}`: {what} is {value} (values out of range: max |a| = {max_abs:e})")]
+    OutOfRange {
+        column: String,
+        what: &'static str,
+        value: f64,
+        max_abs: f64,
+    },
+    #[error("sample interval must be > 0 s, got {dt}")]
+    SampleInterval { dt: f64 },
+    #[error("{weighting}: sampling rate {fs} Hz is too low for its {section_hz:.3} Hz section (need > {:.1} Hz)", .section_hz / weighting::MAX_PREWARP_FRACTION)]
+    RateTooLow {
+        weighting: &'static str,
+        fs: f64,
+        section_hz: f64,
+    },
+}
+
+/// A results CSV as columns: the header and one column of numbers per name.
+struct Columns {
+    header: Vec<String>,
+    cols: Vec<Vec<f64>>,
+}
+
+impl Columns {
+    /// Parse `csv_text`; blank lines are skipped.
+    fn parse(csv_text: &str) -> Result<Columns, MetricsError> {
+        let mut lines = csv_text.lines().filter(|l| !l.trim().is_empty());
+        let header: Vec<String> = lines
+            .next()
+            .ok_or(MetricsError::Empty)?
+            .split(',')
+            .map(|s| s.trim().to_string())
+            .collect();
+        if header.first().map(String::as_str) != Some("time") {
+            return Err(MetricsError::FirstColumn {
+                got: header.first().cloned().unwrap_or_default(),
+            });
+        }
+        let mut cols: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
+        for (row, line) in lines.enumerate() {
+            let cells: Vec<&str> = line.split(',').collect();
+            if cells.len() != header.len() {
+                return Err(MetricsError::Cells {
+                    row: row + 2,
+                    cells: cells.len(),
+                    header: header.len(),
+                });
+            }
+            for (c, cell) in cells.iter().enumerate() {
+                let v: f64 = cell.trim().parse().map_err(|_| MetricsError::NotANumber {
+                    row: row + 2,
+                    column: header[c].clone(),
+                    cell: cell.trim().to_string(),
+                })?;
+                cols[c].push(v);
+            }
+        }
+        Ok(Columns { header, cols })
+    }
+
+    /// NaN and inf parse as numbers; in the time column or a channel measured they would give
+    /// NaN figures (or a refusal of the sampling with a wrong reason).
+    fn finite(&self, c: usize) -> Result<(), MetricsError> {
+        match self.cols[c].iter().position(|v| !v.is_finite()) {
+            Some(r) => Err(MetricsError::NotFinite {
+                row: r + 2,
+                column: self.header[c].clone(),
+                value: self.cols[c][r],
+            }),
+            None => Ok(()),
+        }
+    }
+
+    /// The sample interval of the time column, refused unless uniform.
+    fn interval(&self) -> Result<f64, MetricsError> {
+        self.finite(0)?;
+        let t = &self.cols[0];
+        if t.len() < 2 {
+            return Err(MetricsError::TooFewRows { rows: t.len() });
+        }
+        let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+        if dt.is_nan()
+            || dt <= 0.0
+            || t.windows(2).any(|w| {
+                ((w[1] - w[0]) - dt).abs() > 1e-6 * dt.max(1e-12) + 1e-12 * t[0].abs().max(1.0)
+            })
+        {
+            return Err(MetricsError::NotUniform { dt });
+        }
+        Ok(dt)
+    }
+
+    /// The columns to measure and their axes: `channels` by name, else every `*.acc` channel
+    /// whose axis the name (or `axis`) gives.
+    fn select(
+        &self,
+        channels: Option<&[String]>,
+        axis: Option<Axis>,
+    ) -> Result<Vec<(usize, Axis)>, MetricsError> {
+        let selected: Vec<(usize, Axis)> = match channels {
+            Some(names) => names
+                .iter()
+                .map(|n| {
+                    let c = self
+                        .header
+                        .iter()
+                        .position(|h| h == n)
+                        .ok_or_else(|| MetricsError::NoChannel { name: n.clone() })?;
+                    let ax = axis
+                        .or_else(|| axis_of_channel(n))
+                        .ok_or_else(|| MetricsError::NoAxis { name: n.clone() })?;
+                    Ok((c, ax))
+                })
+                .collect::<Result<_, MetricsError>>()?,
+            None => self
+                .header
+                .iter()
+                .enumerate()
+                .skip(1)
+                .filter_map(|(c, n)| {
+                    axis.or_else(|| axis_of_channel(n))
+                        .filter(|_| n.ends_with(".acc"))
+                        .map(|a| (c, a))
+                })
+                .collect(),
+        };
+        if selected.is_empty() {
+            return Err(MetricsError::NoAccelerationChannels);
+        }
+        Ok(selected)
+    }
+}
+
 /// Reads a results.csv (first column `time`, header = channel names) and returns a text table of
 /// metrics per acceleration channel: those named in `channels`, or every `*.acc` channel whose
 /// component is x, y or z. `axis` overrides the axis (and so the default weighting) of every
@@ -200,109 +368,15 @@ pub fn metrics_report(
     axis: Option<Axis>,
     weighting: Option<Weighting>,
     unit_to_m: f64,
-) -> Result<String, Error> {
-    let usage = |m: String| Error::Usage(m);
-    let mut lines = csv_text.lines().filter(|l| !l.trim().is_empty());
-    let header: Vec<String> = lines
-        .next()
-        .ok_or_else(|| usage("results CSV is empty".into()))?
-        .split(',')
-        .map(|s| s.trim().to_string())
-        .collect();
-    if header.first().map(String::as_str) != Some("time") {
-        return Err(usage(format!(
-            "results CSV: first column must be `time`, got `{}`",
-            header.first().cloned().unwrap_or_default()
-        )));
-    }
-    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
-    for (row, line) in lines.enumerate() {
-        let cells: Vec<&str> = line.split(',').collect();
-        if cells.len() != header.len() {
-            return Err(usage(format!(
-                "results CSV: row {} has {} cells, header has {}",
-                row + 2,
-                cells.len(),
-                header.len()
-            )));
-        }
-        for (c, cell) in cells.iter().enumerate() {
-            let v: f64 = cell.trim().parse().map_err(|_| {
-                usage(format!(
-                    "results CSV: row {}, column `{}`: not a number: `{}`",
-                    row + 2,
-                    header[c],
-                    cell.trim()
-                ))
-            })?;
-            cols[c].push(v);
-        }
-    }
-    // NaN and inf parse as numbers; in the time column or a channel measured they would give
-    // NaN figures (or a refusal of the sampling with a wrong reason).
-    let finite = |c: usize| match cols[c].iter().position(|v| !v.is_finite()) {
-        Some(r) => Err(usage(format!(
-            "results CSV: row {}, column `{}`: not a finite number: {}",
-            r + 2,
-            header[c],
-            cols[c][r]
-        ))),
-        None => Ok(()),
-    };
-    finite(0)?;
-    let t = &cols[0];
-    if t.len() < 2 {
-        return Err(usage(format!(
-            "results CSV: need at least 2 rows, got {}",
-            t.len()
-        )));
-    }
-    let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
-    if dt.is_nan()
-        || dt <= 0.0
-        || t.windows(2).any(|w| {
-            ((w[1] - w[0]) - dt).abs() > 1e-6 * dt.max(1e-12) + 1e-12 * t[0].abs().max(1.0)
-        })
-    {
-        return Err(usage(format!(
-            "results CSV: time is not uniformly sampled (mean step {dt})"
-        )));
-    }
-    let selected: Vec<(usize, Axis)> = match channels {
-        Some(names) => names
-            .iter()
-            .map(|n| {
-                let c = header
-                    .iter()
-                    .position(|h| h == n)
-                    .ok_or_else(|| usage(format!("results CSV has no channel `{n}`")))?;
-                let ax = axis.or_else(|| axis_of_channel(n)).ok_or_else(|| {
-                    usage(format!(
-                        "channel `{n}`: cannot tell its axis (x, y, z) from the name; give one"
-                    ))
-                })?;
-                Ok((c, ax))
-            })
-            .collect::<Result<_, Error>>()?,
-        None => header
-            .iter()
-            .enumerate()
-            .skip(1)
-            .filter_map(|(c, n)| {
-                axis.or_else(|| axis_of_channel(n))
-                    .filter(|_| n.ends_with(".acc"))
-                    .map(|a| (c, a))
-            })
-            .collect(),
-    };
-    if selected.is_empty() {
-        return Err(usage("results CSV: no acceleration channels (names ending in `.acc` with component x, y or z)".into()));
-    }
+) -> Result<String, MetricsError> {
+    let table = Columns::parse(csv_text)?;
+    let dt = table.interval()?;
+    let selected = table.select(channels, axis)?;
     let mut out = String::new();
     let _ = writeln!(
         out,
         "# {} samples, dt = {dt} s; SI units (m/s², VDV m/s^1.75); ISO 2631-1 and Sperling Wz",
-        t.len()
+        table.cols[0].len()
     );
     let _ = writeln!(
         out,
@@ -310,11 +384,12 @@ pub fn metrics_report(
         "channel", "axis", "W", "rms", "max|a|", "a_w", "VDV", "crest", "MTVV", "Wz"
     );
     for &(c, _) in &selected {
-        finite(c)?;
+        table.finite(c)?;
     }
     for (c, ax) in selected {
+        let (name, col) = (&table.header[c], &table.cols[c]);
         let w = weighting.unwrap_or_else(|| ax.weighting());
-        let m = channel_metrics_with(&cols[c], dt, ax, w, unit_to_m)?;
+        let m = channel_metrics_with(col, dt, ax, w, unit_to_m)?;
         // Finite samples can still overflow (a^4 of 1e100 in the VDV): never print inf or NaN.
         let figures = [
             ("rms", m.rms),
@@ -325,17 +400,18 @@ pub fn metrics_report(
             ("MTVV", m.mtvv),
             ("Wz", m.wz),
         ];
-        if let Some((what, v)) = figures.iter().find(|(_, v)| !v.is_finite()) {
-            return Err(usage(format!(
-                "results CSV: column `{}`: {what} is {v} (values out of range: max |a| = {:e})",
-                header[c],
-                max_abs(&cols[c])
-            )));
+        if let Some(&(what, value)) = figures.iter().find(|(_, v)| !v.is_finite()) {
+            return Err(MetricsError::OutOfRange {
+                column: name.clone(),
+                what,
+                value,
+                max_abs: max_abs(col),
+            });
         }
         let _ = writeln!(
             out,
             "{:<28} {:>4} {:>4} {:>13.6e} {:>13.6e} {:>13.6e} {:>13.6e} {:>8.5} {:>13.6e} {:>8.5}",
-            header[c],
+            name,
             format!("{ax:?}").to_lowercase(),
             m.weighting.name(),
             m.rms,

@@ -23,7 +23,7 @@
 //! (frequencies in Hz; taken from the ISO 8041 parameter table as reproduced in the Larson Davis
 //! HVM200 reference manual, Table 3.1, which also gives the same MATLAB realization.)
 
-use crate::error::Error;
+use super::MetricsError;
 use rustfft::num_complex::Complex;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, SQRT_2};
@@ -259,7 +259,7 @@ pub struct WeightingFilter {
 
 /// Sections whose prewarping frequency is above this fraction of the sampling rate cannot be
 /// realized by the bilinear transform; only the band-limiting low-pass may be left out for it.
-const MAX_PREWARP_FRACTION: f64 = 0.45;
+pub(super) const MAX_PREWARP_FRACTION: f64 = 0.45;
 
 impl WeightingFilter {
     /// Designs the filter for sample interval `dt` (s).
@@ -267,11 +267,9 @@ impl WeightingFilter {
     /// When the sampling rate is below 100 Hz / 0.45 (dt > 4.5 ms for the 100 Hz band limit), the
     /// band-limiting low-pass is left out: it lies above the Nyquist frequency, and below
     /// Nyquist its gain differs from 1 by at most 1 − 1/sqrt(1 + (f_N/f2)⁴), 3 % at 50 Hz.
-    pub fn new(weighting: Weighting, dt: f64) -> Result<Self, Error> {
+    pub fn new(weighting: Weighting, dt: f64) -> Result<Self, MetricsError> {
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(Error::Usage(format!(
-                "sample interval must be > 0 s, got {dt}"
-            )));
+            return Err(MetricsError::SampleInterval { dt });
         }
         let fs = 1.0 / dt;
         let mut sections = Vec::new();
@@ -282,11 +280,11 @@ impl WeightingFilter {
                 if sec.band_limit_low_pass {
                     continue;
                 }
-                return Err(Error::Usage(format!(
-                    "{}: sampling rate {fs} Hz is too low for its {fp:.3} Hz section (need > {:.1} Hz)",
-                    weighting.name(),
-                    fp / MAX_PREWARP_FRACTION
-                )));
+                return Err(MetricsError::RateTooLow {
+                    weighting: weighting.name(),
+                    fs,
+                    section_hz: fp,
+                });
             }
             sections.push(Biquad::bilinear(&sec, dt));
             prewarp.push(sec.prewarp);

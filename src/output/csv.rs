@@ -1,6 +1,7 @@
 //! Results files, written through [`super::write`] so that a run that fails or is interrupted
 //! never leaves a half-written results file behind.
 
+use super::OutputError;
 use crate::error::Result;
 use std::path::Path;
 
@@ -54,12 +55,12 @@ pub fn write_csv_into(tmp: super::write::TempFile, rec: &Recording) -> Result<()
 }
 
 /// Read a results.csv back (for `guideway metrics` and tests).
-pub fn read_csv(text: &str) -> std::result::Result<Recording, String> {
+pub fn read_csv(text: &str) -> std::result::Result<Recording, OutputError> {
     let mut lines = text.lines();
-    let header = lines.next().ok_or("empty file")?;
+    let header = lines.next().ok_or(OutputError::Empty)?;
     let mut cols = header.split(',');
     if cols.next() != Some("time") {
-        return Err("the first column must be \"time\"".into());
+        return Err(OutputError::FirstColumn);
     }
     let names: Vec<String> = cols.map(str::to_string).collect();
     let mut rec = Recording {
@@ -72,14 +73,16 @@ pub fn read_csv(text: &str) -> std::result::Result<Recording, String> {
         }
         let vals: std::result::Result<Vec<f64>, _> =
             line.split(',').map(|s| s.trim().parse::<f64>()).collect();
-        let vals = vals.map_err(|e| format!("line {}: {e}", ln + 2))?;
+        let vals = vals.map_err(|e| OutputError::NotANumber {
+            line: ln + 2,
+            message: e.to_string(),
+        })?;
         if vals.len() != rec.names.len() + 1 {
-            return Err(format!(
-                "line {}: {} columns, expected {}",
-                ln + 2,
-                vals.len(),
-                rec.names.len() + 1
-            ));
+            return Err(OutputError::Columns {
+                line: ln + 2,
+                got: vals.len(),
+                expected: rec.names.len() + 1,
+            });
         }
         rec.time.push(vals[0]);
         rec.values.push(vals[1..].to_vec());

@@ -11,6 +11,27 @@ use crate::error::{IntegratorError, ModelError};
 use crate::integrators::Dynamics;
 use crate::system::System;
 use crate::units::{rate_of, Quantity};
+use std::path::PathBuf;
+
+/// What is wrong with a results file read back, or its sidecar written. `line` is 1-based (the
+/// header is line 1).
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum OutputError {
+    #[error("empty file")]
+    Empty,
+    #[error("the first column must be \"time\"")]
+    FirstColumn,
+    #[error("line {line}: {message}")]
+    NotANumber { line: usize, message: String },
+    #[error("line {line}: {got} columns, expected {expected}")]
+    Columns {
+        line: usize,
+        got: usize,
+        expected: usize,
+    },
+    #[error("{}: cannot serialize the metadata: {message}", .path.display())]
+    Meta { path: PathBuf, message: String },
+}
 
 /// Where a channel's value comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

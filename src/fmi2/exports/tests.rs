@@ -933,3 +933,74 @@ fn instances_instantiated_and_freed_on_many_threads_stay_apart() {
         t.join().unwrap();
     }
 }
+
+#[test]
+fn non_finite_state_in_a_step_is_an_error_not_a_discard() {
+    // k = -f64::MAX: the RK4 stages overflow within the first internal step (a3 = MAX * 4.5e301),
+    // so the state would be non-finite: the mock refuses the step with IntegratorError::NonFinite.
+    let f = Fmu::new();
+    assert_eq!(f.set(mock::VR_K, -f64::MAX), OK);
+    f.init();
+    assert_eq!(f.step(0.0, 0.1), ERROR);
+    // fmi2Error (FMI 2.0 section 2.1.3): only reset, free or a saved state continue; a step is
+    // refused, unlike after a discard whose retry would be terminate.
+    assert_eq!(f.state(), State::Error);
+    let m = f.log.0.lock().unwrap().clone();
+    let last = m.last().expect("the failure is logged");
+    assert_eq!((last.0, last.1.as_str()), (ERROR, "logStatusError"), "{m:?}");
+    assert!(last.2.contains("non-finite"), "{m:?}");
+    assert_eq!(f.time(), 0.0, "the model stays at its last successful step");
+    assert_eq!(unsafe { ffi::simple::<Mock>(f.c, Function::Reset) }, OK);
+}
+
+#[test]
+fn a_diverged_step_is_logged_as_a_discard() {
+    // As `failed_step_discards_and_reports_the_last_successful_time`, seen through the log: the
+    // category is the discard's, not the error's (the master may retry a shorter step).
+    let f = Fmu::try_new("{}", None, 1).unwrap();
+    assert_eq!(f.set(mock::VR_K, -1e4), OK);
+    f.init();
+    assert_eq!(f.step(0.0, 1.0), DISCARD);
+    let m = f.log.0.lock().unwrap().clone();
+    let last = m.last().expect("the failure is logged");
+    assert_eq!((last.0, last.1.as_str()), (DISCARD, "logStatusDiscard"), "{m:?}");
+    assert!(last.2.contains("diverged"), "{m:?}");
+}
+
+#[test]
+fn a_model_error_at_instantiate_returns_null_and_logs_an_error_naming_file_path_value() {
+    // FMI 2.0 section 2.1.5: fmi2Instantiate returns NULL on failure, after calling the logger
+    // with the reason. The real engine behind the exports, with a model whose mass is negative.
+    let model = r#"{
+      "units": "SI",
+      "nodes": [{ "name": "body", "components": ["z"] }],
+      "elements": [
+        { "type": "mass", "name": "m", "node": "body", "mass": -250.0 },
+        { "type": "spring", "name": "s", "b": { "node": "body" }, "direction": "z", "k": 1000.0 }
+      ],
+      "options": { "integrator": { "method": "rk4" }, "step": 0.001, "end_time": 1.0 }
+    }"#;
+    let (_d, res, g) = resources(model);
+    let log = Log::default();
+    let cb = callbacks(&log);
+    let (name, guid) = (CString::new("x").unwrap(), CString::new(g).unwrap());
+    let uri = CString::new(uri::path_to_file_uri(&res)).unwrap();
+    let c = unsafe {
+        ffi::instantiate::<crate::Simulation>(
+            name.as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            guid.as_ptr(),
+            uri.as_ptr(),
+            &cb,
+            0,
+        )
+    };
+    assert!(c.is_null());
+    let m = log.0.lock().unwrap();
+    assert_eq!(m.len(), 1, "{m:?}");
+    assert_eq!((m[0].0, m[0].1.as_str()), (ERROR, "logStatusError"), "{m:?}");
+    assert!(
+        m[0].2.contains("model.json") && m[0].2.contains("$.elements[0]") && m[0].2.contains("-250"),
+        "{m:?}"
+    );
+}
