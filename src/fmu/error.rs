@@ -72,13 +72,12 @@ pub enum SspError {
         variable: String,
         causality: String,
     },
-    #[error("{from_component}.{from_variable} ({from_type}) and {to_component}.{to_variable} ({to_type}) have different types")]
+    /// `from` and `to` are `COMPONENT.VARIABLE`.
+    #[error("{from} ({from_type}) and {to} ({to_type}) have different types")]
     Types {
-        from_component: String,
-        from_variable: String,
+        from: String,
         from_type: String,
-        to_component: String,
-        to_variable: String,
+        to: String,
         to_type: String,
     },
     #[error("{component}.{variable} is {causality}: only parameters and inputs take values")]

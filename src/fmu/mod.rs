@@ -110,9 +110,7 @@ pub fn export_with_runtime(
     let t0 = Instant::now();
     let id = match model_identifier {
         Some(id) if is_c_identifier(id) => id.to_string(),
-        Some(id) => {
-            return Err(ExportError::NotCIdentifier { id: id.into() }.into())
-        }
+        Some(id) => return Err(ExportError::NotCIdentifier { id: id.into() }.into()),
         None => default_identifier(model_path),
     };
     check_identifier_length(&id)?;
@@ -360,10 +358,9 @@ pub fn find_runtime() -> Result<PathBuf> {
             Err(ExportError::RuntimeNotAFile { path: p }.into())
         };
     }
-    let exe = std::env::current_exe()
-        .map_err(|e| ExportError::NoExecutable {
-            message: e.to_string(),
-        })?;
+    let exe = std::env::current_exe().map_err(|e| ExportError::NoExecutable {
+        message: e.to_string(),
+    })?;
     let dir = exe.parent().map(Path::to_path_buf).unwrap_or_default();
     let candidates = [dir.join(RUNTIME_FILE), dir.join("..").join(RUNTIME_FILE)];
     candidates

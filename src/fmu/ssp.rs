@@ -7,8 +7,8 @@
 //! (`ssd:ParameterBindings` / `ssd:ParameterValues` / `ssv:ParameterSet`).
 
 use super::description::num;
-use super::xml::Element;
 use super::error::SspError;
+use super::xml::Element;
 use crate::error::{Error, Result};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
@@ -275,11 +275,9 @@ impl<'a> Lookup<'a> {
             }
             if va.ty != vb.ty {
                 return Err(SspError::Types {
-                    from_component: c.from_component.clone(),
-                    from_variable: c.from_variable.clone(),
+                    from: format!("{}.{}", c.from_component, c.from_variable),
                     from_type: va.ty.clone(),
-                    to_component: c.to_component.clone(),
-                    to_variable: c.to_variable.clone(),
+                    to: format!("{}.{}", c.to_component, c.to_variable),
                     to_type: vb.ty.clone(),
                 });
             }

@@ -1083,18 +1083,23 @@ fn method_parses_with_defaults_and_checks() {
         beta: -0.1,
     }
     .check()
-    .unwrap_err().to_string();
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("beta") && e.contains("-0.1"), "{e}");
     for alpha in [0.1, -0.34, f64::NAN] {
         let e = Method::Hht { alpha }.check().unwrap_err().to_string();
         assert!(e.contains("alpha") && e.contains(&alpha.to_string()), "{e}");
     }
     assert!(serde_json::from_str::<Method>(r#"{"method": "abm", "oder": 3}"#).is_err());
-    let e = Method::Nordsieck { order: 7 }.check().unwrap_err().to_string();
+    let e = Method::Nordsieck { order: 7 }
+        .check()
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("order") && e.contains('7'), "{e}");
     let e = Method::GeneralizedAlpha { rho_inf: 1.5 }
         .check()
-        .unwrap_err().to_string();
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("rho_inf") && e.contains("1.5"), "{e}");
     for m in all_methods() {
         assert_eq!(m.check(), Ok(()), "{m:?}");

@@ -223,7 +223,9 @@ pub enum MetricsError {
     NoChannel { name: String },
     #[error("channel `{name}`: cannot tell its axis (x, y, z) from the name; give one")]
     NoAxis { name: String },
-    #[error("results CSV: no acceleration channels (names ending in `.acc` with component x, y or z)")]
+    #[error(
+        "results CSV: no acceleration channels (names ending in `.acc` with component x, y or z)"
+    )]
     NoAccelerationChannels,
     #[error("results CSV: column `{column}`: {what} is {value} (values out of range: max |a| = {max_abs:e})")]
     OutOfRange {

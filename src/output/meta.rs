@@ -55,11 +55,10 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 /// Writes the sidecar of `results` (through the same atomic writer as the results).
 pub fn write_meta(results: &Path, meta: &ResultsMeta) -> Result<PathBuf> {
     let path = sidecar_path(results);
-    let text =
-        serde_json::to_string_pretty(meta).map_err(|e| super::OutputError::Meta {
-            path: path.clone(),
-            message: e.to_string(),
-        })?;
+    let text = serde_json::to_string_pretty(meta).map_err(|e| super::OutputError::Meta {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
     super::csv::write_atomic(&path, |w| {
         w.write_all(text.as_bytes())?;
         w.write_all(b"\n")

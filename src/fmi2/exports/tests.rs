@@ -947,7 +947,11 @@ fn non_finite_state_in_a_step_is_an_error_not_a_discard() {
     assert_eq!(f.state(), State::Error);
     let m = f.log.0.lock().unwrap().clone();
     let last = m.last().expect("the failure is logged");
-    assert_eq!((last.0, last.1.as_str()), (ERROR, "logStatusError"), "{m:?}");
+    assert_eq!(
+        (last.0, last.1.as_str()),
+        (ERROR, "logStatusError"),
+        "{m:?}"
+    );
     assert!(last.2.contains("non-finite"), "{m:?}");
     assert_eq!(f.time(), 0.0, "the model stays at its last successful step");
     assert_eq!(unsafe { ffi::simple::<Mock>(f.c, Function::Reset) }, OK);
@@ -963,7 +967,11 @@ fn a_diverged_step_is_logged_as_a_discard() {
     assert_eq!(f.step(0.0, 1.0), DISCARD);
     let m = f.log.0.lock().unwrap().clone();
     let last = m.last().expect("the failure is logged");
-    assert_eq!((last.0, last.1.as_str()), (DISCARD, "logStatusDiscard"), "{m:?}");
+    assert_eq!(
+        (last.0, last.1.as_str()),
+        (DISCARD, "logStatusDiscard"),
+        "{m:?}"
+    );
     assert!(last.2.contains("diverged"), "{m:?}");
 }
 
@@ -998,9 +1006,15 @@ fn a_model_error_at_instantiate_returns_null_and_logs_an_error_naming_file_path_
     assert!(c.is_null());
     let m = log.0.lock().unwrap();
     assert_eq!(m.len(), 1, "{m:?}");
-    assert_eq!((m[0].0, m[0].1.as_str()), (ERROR, "logStatusError"), "{m:?}");
+    assert_eq!(
+        (m[0].0, m[0].1.as_str()),
+        (ERROR, "logStatusError"),
+        "{m:?}"
+    );
     assert!(
-        m[0].2.contains("model.json") && m[0].2.contains("$.elements[0]") && m[0].2.contains("-250"),
+        m[0].2.contains("model.json")
+            && m[0].2.contains("$.elements[0]")
+            && m[0].2.contains("-250"),
         "{m:?}"
     );
 }
