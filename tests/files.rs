@@ -519,3 +519,20 @@ fn a_full_device_gives_a_clear_message() {
         .file_type()
         .is_file());
 }
+
+#[test]
+fn export_of_a_model_named_without_a_folder_packs_its_data_files() {
+    // `guideway export m.json` run in the model's folder: the folder the data files are found
+    // in is the current one (a bare name's parent is "", which cannot be canonicalized).
+    let dir = tmp("export-bare-name");
+    problem1(&dir, |_| {});
+    let o = gw()
+        .current_dir(&dir)
+        .args(["export", "m.json", "-o", "m.fmu"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(dir.join("m.fmu")).unwrap()).unwrap();
+    assert!(zip.by_name("resources/data/problem1_wall.csv").is_ok());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -263,6 +263,10 @@ fn data_entries(
             format!("data file \"{}\" {why}", rel.display()),
         ))
     };
+    // A model named without a folder (`m.json`) has "" as its parent: that is the current one.
+    let base = Some(base)
+        .filter(|b| !b.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     let root = base.canonicalize().map_err(|e| Error::io(base, e))?;
     // (packed name, JSON path, source)
     let mut packed: Vec<(String, String, PathBuf)> = Vec::new();
