@@ -5,6 +5,7 @@
 //! ([`integrators`]) -> output channels -> CSV and plots, or fmi2GetReal.
 #![deny(unsafe_code)]
 
+pub mod dofs;
 pub mod elements;
 pub mod error;
 pub mod fmi2;

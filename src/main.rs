@@ -535,7 +535,7 @@ fn run(cli: Cli) -> Result<()> {
         Cmd::Schema => {
             outln!(
                 "{}",
-                serde_json::to_string_pretty(&guideway::model::schema())
+                serde_json::to_string_pretty(&guideway::elements::model_schema())
                     .map_err(|e| Error::Usage(e.to_string()))?
             );
             Ok(())

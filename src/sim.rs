@@ -9,6 +9,7 @@ use crate::integrators::{driver::StepControl, Integrator, State, Stats};
 use crate::metrics::meter::{Meter, MeterOutput, MeterState};
 use crate::model::{FmiInput, Initial, Model};
 use crate::output::Channel;
+pub use crate::system::InputValue;
 use crate::system::System;
 use crate::units::{Quantity, UnitSystem};
 use serde::{Deserialize, Serialize};
@@ -143,14 +144,6 @@ pub struct SimState {
     pub stats: crate::integrators::Stats,
     /// Comfort meters' states, in the order of `outputs.comfort`.
     pub meters: Vec<MeterState>,
-}
-
-/// An input's value, held or extrapolated linearly from the time it was set.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-pub struct InputValue {
-    pub value: f64,
-    pub derivative: f64,
-    pub t_set: f64,
 }
 
 /// How a variable maps onto the model.
@@ -397,7 +390,7 @@ impl Simulation {
                     description,
                     ..
                 } => (
-                    if crate::system::dofmap::is_rotation(direction) {
+                    if crate::dofs::is_rotation(direction) {
                         crate::units::Quantity::Moment
                     } else {
                         crate::units::Quantity::Force
@@ -411,7 +404,7 @@ impl Simulation {
                     description,
                     ..
                 } => (
-                    if crate::system::dofmap::is_rotation(direction) {
+                    if crate::dofs::is_rotation(direction) {
                         crate::units::Quantity::Moment
                     } else {
                         crate::units::Quantity::Force
@@ -423,7 +416,7 @@ impl Simulation {
                 FmiInput::Displacement {
                     dof, description, ..
                 } => (
-                    if crate::system::dofmap::is_rotation(dof.rsplit('.').next().unwrap_or("")) {
+                    if crate::dofs::is_rotation(dof.rsplit('.').next().unwrap_or("")) {
                         crate::units::Quantity::Angle
                     } else {
                         crate::units::Quantity::Length

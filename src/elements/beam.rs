@@ -283,9 +283,9 @@ impl Element for Beam {
 /// Helpers shared by the element tests: build elements on a small DOF map and linearize them.
 #[cfg(test)]
 pub(crate) mod linear_test {
+    use crate::dofs::DofMap;
     use crate::elements::{BuildCtx, Builder, Element, EvalCtx};
     use crate::model::Node;
-    use crate::system::DofMap;
     use crate::units::UnitSystem;
     use nalgebra::{DMatrix, DVector};
 
@@ -423,7 +423,7 @@ mod tests {
         total: f64,
         ei: f64,
         m: f64,
-    ) -> (crate::system::DofMap, Vec<Box<dyn Element>>) {
+    ) -> (crate::dofs::DofMap, Vec<Box<dyn Element>>) {
         let names: Vec<String> = (1..=n).map(|i| format!("n{i}")).collect();
         let nodes: Vec<(&str, &[&str])> = names
             .iter()

@@ -141,11 +141,6 @@ pub fn extension(
     Ok(lin)
 }
 
-/// Is this direction a rotation (torsional element)?
-pub fn is_rotation(direction: &str) -> bool {
-    matches!(direction, "rx" | "ry" | "rz")
-}
-
 /// What every two-ended element (spring, damper, contact, bump stop, nonlinear spring and
 /// damper) holds besides its own parameters: its name, its extension `e` and whether it acts in
 /// torsion, which changes only the quantities of its channels.
@@ -178,7 +173,7 @@ impl Connector {
         Ok(Connector {
             name: name.to_string(),
             e: extension(ctx, a, b, direction, path)?,
-            torsional: is_rotation(direction),
+            torsional: crate::dofs::is_rotation(direction),
         })
     }
 

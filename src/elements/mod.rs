@@ -5,11 +5,12 @@
 //! stored sparse), contributes a constant mass matrix (eq. 9) and adds its forces, linear or not
 //! (eq. 10), into the full force vector: the cost of a right-hand side is linear in model size.
 
+use crate::dofs::DofMap;
 use crate::error::ModelError;
-use crate::system::DofMap;
 use crate::units::{Quantity, UnitSystem};
-use serde::de::DeserializeOwned;
-use serde::Deserialize;
+// The model layer's checkers, tables and attachment points, under the names elements use.
+pub use crate::model::check::{finite, join_path, non_negative, parse, positive};
+pub use crate::model::{table, Point};
 use serde_json::Value;
 
 pub mod beam;
@@ -23,7 +24,6 @@ pub mod nonlinear_spring;
 pub mod rotor;
 pub mod span;
 pub mod spring;
-pub mod table;
 pub mod tire;
 pub mod torsion_rod;
 
@@ -127,6 +127,20 @@ pub const REGISTRY: &[(&str, Builder, SchemaFn)] = &[
     ("torsion_rod", torsion_rod::build, torsion_rod::schema),
 ];
 
+/// JSON Schema of the model file, with every element type's parameters (`guideway schema`).
+pub fn model_schema() -> Value {
+    let types = REGISTRY
+        .iter()
+        .map(|(name, _, schema)| {
+            (
+                name.to_string(),
+                serde_json::to_value(schema()).unwrap_or_default(),
+            )
+        })
+        .collect();
+    crate::model::schema(types)
+}
+
 /// Build one element from its JSON object at `path` (`$.elements[3]`).
 pub fn build(
     value: &Value,
@@ -181,55 +195,6 @@ pub fn build(
     builder(&Value::Object(params), &name, ctx, path)
 }
 
-/// Deserialize parameters with JSON-path errors (`$.elements[3].k: invalid type ...`).
-pub fn parse<T: DeserializeOwned>(value: &Value, file: &str, path: &str) -> Result<T, ModelError> {
-    let de = value.clone();
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let inner = e.path().to_string();
-        let p = if inner == "." || inner.is_empty() {
-            path.to_string()
-        } else {
-            join_path(path, &inner)
-        };
-        ModelError::new(file, p, e.into_inner().to_string())
-    })
-}
-
-/// Join a JSON path prefix and a serde_path_to_error path (`a.b[2]`).
-pub fn join_path(prefix: &str, inner: &str) -> String {
-    if inner.starts_with('[') {
-        format!("{prefix}{inner}")
-    } else {
-        format!("{prefix}.{inner}")
-    }
-}
-
-/// Check that a parameter is finite and positive.
-pub fn positive(file: &str, path: &str, value: f64) -> Result<f64, ModelError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(ModelError::new(
-            file,
-            path,
-            format!("must be > 0, got {}", crate::limits::fmt_num(value)),
-        ))
-    }
-}
-
-/// Check that a parameter is finite and not negative.
-pub fn non_negative(file: &str, path: &str, value: f64) -> Result<f64, ModelError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(ModelError::new(
-            file,
-            path,
-            format!("must be >= 0, got {}", crate::limits::fmt_num(value)),
-        ))
-    }
-}
-
 /// Two-node elements (beam, torsion rod): at least one end, and two different nodes.
 /// `what` names the element in the message ("a beam").
 pub fn distinct_ends(
@@ -259,35 +224,7 @@ pub fn distinct_ends(
     Ok(())
 }
 
-/// Check that a parameter is finite.
-pub fn finite(file: &str, path: &str, value: f64) -> Result<f64, ModelError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(ModelError::new(
-            file,
-            path,
-            format!(
-                "must be a finite number, got {}",
-                crate::limits::fmt_num(value)
-            ),
-        ))
-    }
-}
-
 /// Schema helper for element parameter structs.
 pub fn schema_of<T: schemars::JsonSchema>() -> schemars::Schema {
     schemars::schema_for!(T)
-}
-
-/// A node reference with an optional offset of the attachment point from the node's reference
-/// point, in body axes (x forward, y left, z up).
-#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize, schemars::JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct Point {
-    /// Node name.
-    pub node: String,
-    /// Offset [x, y, z] of the attachment point from the node's reference point (length unit).
-    #[serde(default)]
-    pub offset: [f64; 3],
 }

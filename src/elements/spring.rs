@@ -114,8 +114,8 @@ impl Element for Spring {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dofs::DofMap;
     use crate::model::Node;
-    use crate::system::DofMap;
     use crate::units::UnitSystem;
 
     fn dofs() -> DofMap {

@@ -1,7 +1,7 @@
 //! Roughness and prescribed-motion functions: the paper's four (sine in t, sine in x, tables
 //! f(t) and g(x)), a smooth bump, and values set from outside (FMU inputs).
 
-use crate::elements::table::Table;
+use crate::model::table::Table;
 
 /// What a profile is a function of.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

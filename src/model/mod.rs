@@ -12,8 +12,12 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+pub mod check;
 pub mod names;
 pub mod path;
+pub mod plots;
+pub mod random;
+pub mod table;
 pub mod trains;
 pub mod validate;
 
@@ -112,6 +116,18 @@ pub struct Force {
     pub history: TimeFunction,
 }
 
+/// A node reference with an optional offset of the attachment point from the node's reference
+/// point, in body axes (x forward, y left, z up).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Point {
+    /// Node name.
+    pub node: String,
+    /// Offset [x, y, z] of the attachment point from the node's reference point (length unit).
+    #[serde(default)]
+    pub offset: [f64; 3],
+}
+
 /// A scalar function of time.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
@@ -199,7 +215,7 @@ pub enum Roughness {
     },
     /// A random profile synthesized from a standard spectrum with a seed (ISO 8608 road classes,
     /// FRA track classes, German high-speed spectra): a smooth function of x.
-    Random(crate::guideway::spectra::RandomSpec),
+    Random(random::RandomSpec),
 }
 
 impl Roughness {
@@ -497,9 +513,9 @@ pub enum FmiInput {
         #[schemars(pattern(crate::model::names::NAME_PATTERN))]
         name: String,
         #[serde(default)]
-        a: Option<crate::elements::Point>,
+        a: Option<Point>,
         #[serde(default)]
-        b: Option<crate::elements::Point>,
+        b: Option<Point>,
         direction: String,
         #[serde(default)]
         description: Option<String>,
@@ -534,24 +550,16 @@ impl FmiInput {
     }
 }
 
-/// JSON Schema of the model file, with every element type's parameters.
-pub fn schema() -> serde_json::Value {
+/// JSON Schema of the model file. `element_types` (type name -> schema of its parameters) comes
+/// from the element library, which sits above the model (see `crate::elements::model_schema`).
+pub fn schema(element_types: serde_json::Map<String, Value>) -> serde_json::Value {
     let mut root = serde_json::to_value(schemars::schema_for!(Model)).unwrap_or_default();
-    let elements: serde_json::Map<String, Value> = crate::elements::REGISTRY
-        .iter()
-        .map(|(name, _, schema)| {
-            (
-                name.to_string(),
-                serde_json::to_value(schema()).unwrap_or_default(),
-            )
-        })
-        .collect();
     if let Some(obj) = root.as_object_mut() {
         obj.insert(
             "x-element-types".into(),
             serde_json::json!({
                 "description": "Parameters of each element type; every element object also has \"type\" (one of these keys) and an optional \"name\".",
-                "types": elements,
+                "types": element_types,
             }),
         );
     }

@@ -148,11 +148,11 @@ fn parse_kind(v: &Value, file: &str, path: &str) -> Result<TrainKind, ModelError
     let params = Value::Object(params);
     match ty.as_ref().and_then(Value::as_str) {
         Some("hslm") => {
-            let p: HslmParams = crate::elements::parse(&params, file, path)?;
+            let p: HslmParams = super::check::parse(&params, file, path)?;
             Ok(TrainKind::Hslm { id: p.id })
         }
         Some("axles") => {
-            let p: AxlesParams = crate::elements::parse(&params, file, path)?;
+            let p: AxlesParams = super::check::parse(&params, file, path)?;
             Ok(TrainKind::Axles {
                 positions: p.positions,
                 loads: p.loads,
@@ -245,7 +245,7 @@ pub fn expand<'a>(value: &'a Value, file: &str) -> Result<Cow<'a, Value>, ModelE
     let mut names = std::collections::HashSet::new();
     for (k, tv) in trains.iter().enumerate() {
         let path = format!("$.trains[{k}]");
-        let t: RawTrain = crate::elements::parse(tv, file, &path)?;
+        let t: RawTrain = super::check::parse(tv, file, &path)?;
         let kind = parse_kind(&t.train, file, &format!("{path}.train"))?;
         crate::model::names::check_name(file, &format!("{path}.name"), "train", &t.name)?;
         if !names.insert(t.name.clone()) {
@@ -288,7 +288,7 @@ pub fn expand<'a>(value: &'a Value, file: &str) -> Result<Cow<'a, Value>, ModelE
                     ));
                 }
                 for (j, &x) in positions.iter().enumerate() {
-                    crate::elements::finite(file, &format!("{pp}[{j}]"), x)?;
+                    super::check::finite(file, &format!("{pp}[{j}]"), x)?;
                     if j > 0 && x <= positions[j - 1] {
                         return Err(ModelError::new(
                             file,
@@ -298,13 +298,13 @@ pub fn expand<'a>(value: &'a Value, file: &str) -> Result<Cow<'a, Value>, ModelE
                     }
                 }
                 for (j, &p) in loads.iter().enumerate() {
-                    crate::elements::finite(file, &format!("{path}.train.loads[{j}]"), p)?;
+                    super::check::finite(file, &format!("{path}.train.loads[{j}]"), p)?;
                 }
                 (positions.clone(), loads.clone())
             }
         };
         let x0 = match t.x0 {
-            Some(x) => crate::elements::finite(file, &format!("{path}.x0"), x)?,
+            Some(x) => super::check::finite(file, &format!("{path}.x0"), x)?,
             None => line_start,
         };
         for (j, (&pos, &load)) in positions.iter().zip(&loads).enumerate() {
@@ -321,7 +321,7 @@ pub fn expand<'a>(value: &'a Value, file: &str) -> Result<Cow<'a, Value>, ModelE
             new_forces.push(json!({"name": node, "node": node, "direction": "z", "history": {"type": "constant", "value": -load}}));
         }
         if let Some(extra) = t.until_clear {
-            crate::elements::non_negative(file, &format!("{path}.until_clear"), extra)?;
+            super::check::non_negative(file, &format!("{path}.until_clear"), extra)?;
             let speed = value
                 .pointer("/options/speed")
                 .and_then(Value::as_f64)

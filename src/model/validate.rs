@@ -8,10 +8,10 @@ use std::collections::HashMap;
 /// Validate options and sections; elements validate themselves when built.
 pub fn validate(m: &Model, file: &str) -> Result<(), ModelError> {
     let o = &m.options;
-    let pos = |path: &str, v: f64| crate::elements::positive(file, path, v).map(|_| ());
+    let pos = |path: &str, v: f64| super::check::positive(file, path, v).map(|_| ());
     pos("$.options.step", o.step)?;
-    crate::elements::finite(file, "$.options.start_time", o.start_time)?;
-    crate::elements::finite(file, "$.options.end_time", o.end_time)?;
+    super::check::finite(file, "$.options.start_time", o.start_time)?;
+    super::check::finite(file, "$.options.end_time", o.end_time)?;
     if o.end_time <= o.start_time {
         return Err(ModelError::new(
             file,
@@ -40,7 +40,7 @@ pub fn validate(m: &Model, file: &str) -> Result<(), ModelError> {
         pos("$.outputs.interval", dt)?;
     }
     // Every plot file stays inside the output folder, clear of the program's own files.
-    crate::output::plot_files(&m.outputs.plots, file)?;
+    super::plots::plot_files(&m.outputs.plots, file)?;
     if m.nodes.is_empty() {
         return Err(ModelError::new(
             file,

@@ -67,9 +67,9 @@ pub fn catalogue(sys: &System) -> Vec<Channel> {
     let mut out = Vec::new();
     for i in 0..sys.dofs.len() {
         let comp = sys.dofs.component(i);
-        let base = if crate::system::dofmap::is_rotation(comp) {
+        let base = if crate::dofs::is_rotation(comp) {
             Quantity::Angle
-        } else if crate::system::dofmap::is_translation(comp) {
+        } else if crate::dofs::is_translation(comp) {
             Quantity::Length
         } else {
             Quantity::Generalized
@@ -414,71 +414,5 @@ pub fn observe_values(
     Ok(out)
 }
 
-/// Longest plot file name, in bytes: what common file systems allow in one name (NAME_MAX).
-pub const MAX_FILE_NAME: usize = 255;
-
-/// The SVG file names, inside the output folder, of `outputs.plots` (in order; `plot1.svg` when
-/// there are none). A model names only a plain `*.svg` file name: no folder part (nothing
-/// written outside `--out`), no leading `.` (the program's temporary files), no name that the
-/// program's own `results.csv` / `summary.txt` or another plot has, ignoring case (a
-/// case-insensitive file system would merge them).
-pub fn plot_files(plots: &[crate::model::Plot], file: &str) -> Result<Vec<String>, ModelError> {
-    if plots.is_empty() {
-        return Ok(vec!["plot1.svg".into()]);
-    }
-    let mut names: Vec<String> = Vec::new();
-    for (k, p) in plots.iter().enumerate() {
-        let path = format!("$.outputs.plots[{k}].file");
-        let name = match &p.file {
-            Some(f) => {
-                let bad = |why: &str| ModelError::new(file, &path, format!("{f:?}: {why}"));
-                if f.contains(['/', '\\']) || std::path::Path::new(f).is_absolute() {
-                    return Err(bad(
-                        "must be a file name without a folder (plots are written into the output folder)",
-                    ));
-                }
-                if f.starts_with('.') {
-                    return Err(bad("must not start with '.'"));
-                }
-                if f.chars().any(|c| c.is_control() || c == ':') {
-                    return Err(bad("must not contain control characters or ':'"));
-                }
-                if !f.to_ascii_lowercase().ends_with(".svg") || f.len() <= 4 {
-                    return Err(bad("must be a name ending in .svg"));
-                }
-                if f.len() > MAX_FILE_NAME {
-                    return Err(bad(&format!(
-                        "is {} bytes long, longer than a file name can be ({MAX_FILE_NAME})",
-                        f.len()
-                    )));
-                }
-                f.clone()
-            }
-            None => {
-                // At most 64 characters of the title: the name stays a legal file name.
-                let slug: String = p
-                    .title
-                    .chars()
-                    .take(64)
-                    .map(|c| {
-                        if c.is_ascii_alphanumeric() {
-                            c.to_ascii_lowercase()
-                        } else {
-                            '_'
-                        }
-                    })
-                    .collect();
-                format!("plot{}_{}.svg", k + 1, slug.trim_matches('_'))
-            }
-        };
-        if let Some(j) = names.iter().position(|n| n.eq_ignore_ascii_case(&name)) {
-            return Err(ModelError::new(
-                file,
-                &path,
-                format!("plot file \"{name}\" is also the file of $.outputs.plots[{j}]"),
-            ));
-        }
-        names.push(name);
-    }
-    Ok(names)
-}
+// The plot files' names are a check on the model file; the writers here use them.
+pub use crate::model::plots::{plot_files, MAX_FILE_NAME};

@@ -2,10 +2,10 @@
 
 use super::*;
 use crate::elements::connector::{extension, point_functional};
-use crate::elements::table::{read_points, Table};
 use crate::elements::{BuildCtx, Point};
 use crate::error::ModelError;
 use crate::guideway::PlacedSpan;
+use crate::model::table::{read_points, Table};
 use crate::model::{Constraint, FmiInput, Model, Roughness, TimeFunction};
 use std::collections::HashMap;
 use std::path::Path;

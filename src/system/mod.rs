@@ -17,10 +17,11 @@
 
 pub mod banded;
 pub mod build;
-pub mod dofmap;
+pub mod inputs;
 pub mod mass;
 
-pub use dofmap::DofMap;
+pub use crate::dofs::DofMap;
+pub use inputs::InputValue;
 
 use crate::elements::connector::Lin;
 use crate::elements::{Element, EvalCtx};
@@ -28,7 +29,6 @@ use crate::error::IntegratorError;
 use crate::guideway::profile::{Arg, Profile};
 use crate::guideway::{mode_shapes, Line, Motion};
 use crate::integrators::Dynamics;
-use crate::sim::InputValue;
 use crate::units::UnitSystem;
 use mass::{MassSolver, Row};
 
@@ -86,7 +86,7 @@ pub enum TimeFn {
         end: f64,
     },
     Constant(f64),
-    Table(crate::elements::table::Table),
+    Table(crate::model::table::Table),
 }
 
 impl TimeFn {
