@@ -10,12 +10,16 @@
 
 Rust is read as text (comments and string literals removed): good enough for `use` paths and for
 brace-matched function bodies; no cargo, no dependencies, so scripts/test runs it first.
+GUIDEWAY_ARCH_SRC=DIR reads DIR instead of this checkout's src/.
 """
+import os
 import pathlib
 import re
 import sys
 
-SRC = pathlib.Path(__file__).resolve().parents[2] / "src"
+# The tree to read: this checkout's src/, or GUIDEWAY_ARCH_SRC (tests/scripts/test_arch.sh points it
+# at small fake trees to show that the check fails).
+SRC = pathlib.Path(os.environ.get("GUIDEWAY_ARCH_SRC") or pathlib.Path(__file__).resolve().parents[2] / "src")
 # Bottom to top: a module may use the modules of lower layers only (layer 0's members each other).
 LAYERS = [
     ["error", "units", "limits"],  # vocabulary
