@@ -341,7 +341,7 @@ impl Simulation {
                     let typed = serde_json::to_value(&model).map_err(|_| e.clone())?;
                     crate::model::path::get_number(&typed, &p.path)
                 })
-                .map_err(|e| ModelError::new(file, format!("{path}.path"), e))?;
+                .map_err(|e| ModelError::new(file, format!("{path}.path"), e.to_string()))?;
             if !names.insert(p.name.clone()) {
                 return Err(ModelError::new(
                     file,
@@ -781,7 +781,7 @@ impl Simulation {
         let mut src = self.source.clone();
         for (p, &v) in self.params.iter().zip(values) {
             crate::model::path::set_number(&mut src, &p.path, v)
-                .map_err(|e| ModelError::new(&self.file, "$.fmi.parameters", e))?;
+                .map_err(|e| ModelError::new(&self.file, "$.fmi.parameters", e.to_string()))?;
         }
         let mut model = model_from_value(&src, &self.file)?;
         if matches!(model.initial, Initial::File { .. }) {

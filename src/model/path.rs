@@ -3,9 +3,52 @@
 //! all change a model through this one mechanism.
 
 use serde_json::Value;
+use thiserror::Error;
+
+/// A path that does not lead to a number of the model. The caller adds the file and where the
+/// path was written (`$.fmi.parameters[2].path`, a sweep parameter).
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum PathError {
+    #[error("empty component in path \"{path}\"")]
+    EmptyComponent { path: String },
+    #[error("unclosed '[' in path \"{path}\"")]
+    UnclosedBracket { path: String },
+    #[error("unexpected \"{rest}\" in path \"{path}\"")]
+    Unexpected { path: String, rest: String },
+    #[error("bad index [{index}] in path \"{path}\"")]
+    BadIndex { path: String, index: String },
+    #[error("\"{path}\": [{index}] applied to a non-array")]
+    NotAnArray { path: String, index: usize },
+    #[error("\"{path}\": index {index} out of range (length {len})")]
+    OutOfRange {
+        path: String,
+        index: usize,
+        len: usize,
+    },
+    /// `hint`: "; did you mean ..." or empty.
+    #[error("\"{path}\": no item named \"{name}\"{hint}")]
+    NoItem {
+        path: String,
+        name: String,
+        hint: String,
+    },
+    #[error("\"{path}\": no key \"{key}\"")]
+    NoKey { path: String, key: String },
+    #[error("\"{path}\": \"{key}\" applied to a scalar")]
+    Scalar { path: String, key: String },
+    #[error("\"{path}\" is not a finite number")]
+    NotFinite { path: String },
+    /// `hint`: "; did you mean ..." or empty.
+    #[error("\"{path}\" is not set in the model file{hint}")]
+    NotSet { path: String, hint: String },
+    #[error("\"{path}\" is not a number: {value}")]
+    NotANumber { path: String, value: String },
+    #[error("\"{path}\": {value} is not finite")]
+    SetNotFinite { path: String, value: f64 },
+}
 
 /// Split a path into keys, names and indices.
-fn tokens(path: &str) -> Result<Vec<String>, String> {
+fn tokens(path: &str) -> Result<Vec<String>, PathError> {
     let p = path
         .strip_prefix("$.")
         .or_else(|| path.strip_prefix('$'))
@@ -13,7 +56,7 @@ fn tokens(path: &str) -> Result<Vec<String>, String> {
     let mut out = Vec::new();
     for part in p.split('.') {
         if part.is_empty() {
-            return Err(format!("empty component in path \"{path}\""));
+            return Err(PathError::EmptyComponent { path: path.into() });
         }
         let mut rest = part;
         if let Some(b) = rest.find('[') {
@@ -24,12 +67,15 @@ fn tokens(path: &str) -> Result<Vec<String>, String> {
             while let Some(stripped) = rest.strip_prefix('[') {
                 let e = stripped
                     .find(']')
-                    .ok_or_else(|| format!("unclosed '[' in path \"{path}\""))?;
+                    .ok_or_else(|| PathError::UnclosedBracket { path: path.into() })?;
                 out.push(format!("[{}]", &stripped[..e]));
                 rest = &stripped[e + 1..];
             }
             if !rest.is_empty() {
-                return Err(format!("unexpected \"{rest}\" in path \"{path}\""));
+                return Err(PathError::Unexpected {
+                    path: path.into(),
+                    rest: rest.into(),
+                });
             }
         } else {
             out.push(rest.to_string());
@@ -39,19 +85,24 @@ fn tokens(path: &str) -> Result<Vec<String>, String> {
 }
 
 /// The value at `path`, mutably.
-pub fn get_mut<'a>(root: &'a mut Value, path: &str) -> Result<&'a mut Value, String> {
+pub fn get_mut<'a>(root: &'a mut Value, path: &str) -> Result<&'a mut Value, PathError> {
     let mut cur = root;
     for tok in tokens(path)? {
         cur = if let Some(idx) = tok.strip_prefix('[').and_then(|t| t.strip_suffix(']')) {
-            let i: usize = idx
-                .parse()
-                .map_err(|_| format!("bad index [{idx}] in path \"{path}\""))?;
-            let arr = cur
-                .as_array_mut()
-                .ok_or_else(|| format!("\"{path}\": [{i}] applied to a non-array"))?;
-            let n = arr.len();
-            arr.get_mut(i)
-                .ok_or_else(|| format!("\"{path}\": index {i} out of range (length {n})"))?
+            let i: usize = idx.parse().map_err(|_| PathError::BadIndex {
+                path: path.into(),
+                index: idx.into(),
+            })?;
+            let arr = cur.as_array_mut().ok_or_else(|| PathError::NotAnArray {
+                path: path.into(),
+                index: i,
+            })?;
+            let len = arr.len();
+            arr.get_mut(i).ok_or_else(|| PathError::OutOfRange {
+                path: path.into(),
+                index: i,
+                len,
+            })?
         } else {
             match cur {
                 Value::Array(arr) => {
@@ -64,7 +115,11 @@ pub fn get_mut<'a>(root: &'a mut Value, path: &str) -> Result<&'a mut Value, Str
                             arr.iter()
                                 .filter_map(|v| v.get("name").and_then(Value::as_str)),
                         );
-                        return Err(format!("\"{path}\": no item named \"{tok}\"{hint}"));
+                        return Err(PathError::NoItem {
+                            path: path.into(),
+                            name: tok,
+                            hint,
+                        });
                     };
                     &mut arr[i]
                 }
@@ -73,10 +128,17 @@ pub fn get_mut<'a>(root: &'a mut Value, path: &str) -> Result<&'a mut Value, Str
                         // A documented default that the file leaves out: create it.
                         map.insert(tok.clone(), Value::Null);
                     }
-                    map.get_mut(&tok)
-                        .ok_or_else(|| format!("\"{path}\": no key \"{tok}\""))?
+                    map.get_mut(&tok).ok_or_else(|| PathError::NoKey {
+                        path: path.into(),
+                        key: tok.clone(),
+                    })?
                 }
-                _ => return Err(format!("\"{path}\": \"{tok}\" applied to a scalar")),
+                _ => {
+                    return Err(PathError::Scalar {
+                        path: path.into(),
+                        key: tok,
+                    })
+                }
             }
         };
     }
@@ -84,17 +146,20 @@ pub fn get_mut<'a>(root: &'a mut Value, path: &str) -> Result<&'a mut Value, Str
 }
 
 /// Read a number at `path`.
-pub fn get_number(root: &Value, path: &str) -> Result<f64, String> {
+pub fn get_number(root: &Value, path: &str) -> Result<f64, PathError> {
     let mut copy = root.clone();
     match get_mut(&mut copy, path)? {
         Value::Number(n) => n
             .as_f64()
-            .ok_or_else(|| format!("\"{path}\" is not a finite number")),
-        Value::Null => Err(format!(
-            "\"{path}\" is not set in the model file{}",
-            key_hint(root, path)
-        )),
-        other => Err(format!("\"{path}\" is not a number: {other}")),
+            .ok_or_else(|| PathError::NotFinite { path: path.into() }),
+        Value::Null => Err(PathError::NotSet {
+            path: path.into(),
+            hint: key_hint(root, path),
+        }),
+        other => Err(PathError::NotANumber {
+            path: path.into(),
+            value: other.to_string(),
+        }),
     }
 }
 
@@ -148,7 +213,7 @@ fn key_hint(root: &Value, path: &str) -> String {
 }
 
 /// Set a number at `path` (the key must exist or be a documented default).
-pub fn set_number(root: &mut Value, path: &str, value: f64) -> Result<(), String> {
+pub fn set_number(root: &mut Value, path: &str, value: f64) -> Result<(), PathError> {
     let slot = get_mut(root, path)?;
     match slot {
         Value::Number(_) | Value::Null => {
@@ -159,11 +224,17 @@ pub fn set_number(root: &mut Value, path: &str, value: f64) -> Result<(), String
             } else {
                 serde_json::Number::from_f64(value)
                     .map(Value::Number)
-                    .ok_or_else(|| format!("\"{path}\": {value} is not finite"))?
+                    .ok_or_else(|| PathError::SetNotFinite {
+                        path: path.into(),
+                        value,
+                    })?
             };
             Ok(())
         }
-        other => Err(format!("\"{path}\" is not a number: {other}")),
+        other => Err(PathError::NotANumber {
+            path: path.into(),
+            value: other.to_string(),
+        }),
     }
 }
 
@@ -188,6 +259,7 @@ mod tests {
         assert_eq!(r["seed"], serde_json::json!(2.5));
         assert!(set_number(&mut v, "elements.b.k", 1.0)
             .unwrap_err()
+            .to_string()
             .contains("no item named"));
     }
 
@@ -195,14 +267,45 @@ mod tests {
     fn typos_get_a_suggestion() {
         let v = serde_json::json!({"options": {"speed": 3.0},
             "elements": [{"name": "front_tire", "k": 1.0}]});
-        let e = get_number(&v, "options.sped").unwrap_err();
+        let e = get_number(&v, "options.sped").unwrap_err().to_string();
         assert!(e.contains("did you mean \"options.speed\"?"), "{e}");
-        let e = get_number(&v, "elements.front_tyre.k").unwrap_err();
+        let e = get_number(&v, "elements.front_tyre.k")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("did you mean \"front_tire\"?"), "{e}");
-        let e = get_number(&v, "elements.front_tire.kk").unwrap_err();
+        let e = get_number(&v, "elements.front_tire.kk")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("did you mean \"elements.front_tire.k\"?"), "{e}");
         // Nothing close: no suggestion.
-        let e = get_number(&v, "options.gravity_constant").unwrap_err();
+        let e = get_number(&v, "options.gravity_constant")
+            .unwrap_err()
+            .to_string();
         assert!(!e.contains("did you mean"), "{e}");
+    }
+
+    #[test]
+    fn errors_are_typed_and_name_the_path() {
+        let mut v = serde_json::json!({"options": {"speed": 3.0}, "title": "x"});
+        assert_eq!(
+            get_number(&v, "options.speed[0]"),
+            Err(PathError::NotAnArray {
+                path: "options.speed[0]".into(),
+                index: 0
+            })
+        );
+        assert_eq!(
+            set_number(&mut v, "title", 1.0),
+            Err(PathError::NotANumber {
+                path: "title".into(),
+                value: "\"x\"".into()
+            })
+        );
+        assert_eq!(
+            get_number(&v, "options..speed"),
+            Err(PathError::EmptyComponent {
+                path: "options..speed".into()
+            })
+        );
     }
 }

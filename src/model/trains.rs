@@ -171,32 +171,33 @@ fn parse_kind(v: &Value, file: &str, path: &str) -> Result<TrainKind, ModelError
     }
 }
 
-/// The HSLM number (1..10) of an `id` value: "A3", "a3" or 3.
-fn hslm_number(id: &Value) -> Result<usize, String> {
+/// The HSLM number (1..10) of an `id` value: "A3", "a3" or 3 (at `path` in `file`).
+fn hslm_number(id: &Value, file: &str, path: &str) -> Result<usize, ModelError> {
     let known = "known: A1..A10 (or the numbers 1..10)";
+    let err = |m: String| ModelError::new(file, path, m);
     let n = match id {
         Value::String(s) => s
             .strip_prefix('A')
             .or_else(|| s.strip_prefix('a'))
             .and_then(|r| r.parse::<usize>().ok())
-            .ok_or_else(|| format!("unknown HSLM train \"{s}\"; {known}"))?,
+            .ok_or_else(|| err(format!("unknown HSLM train \"{s}\"; {known}")))?,
         Value::Number(x) => {
             let f = x.as_f64().unwrap_or(f64::NAN);
             if f.fract() != 0.0 || !(1.0..=10.0).contains(&f) {
-                return Err(format!("unknown HSLM train {f}; {known}"));
+                return Err(err(format!("unknown HSLM train {f}; {known}")));
             }
             f as usize
         }
         other => {
-            return Err(format!(
+            return Err(err(format!(
                 "must be a string \"A1\"..\"A10\" or a number 1..10, got {other}"
-            ))
+            )))
         }
     };
     if (1..=10).contains(&n) {
         Ok(n)
     } else {
-        Err(format!("unknown HSLM train \"{id}\"; {known}"))
+        Err(err(format!("unknown HSLM train \"{id}\"; {known}")))
     }
 }
 
@@ -255,12 +256,11 @@ pub fn expand<'a>(value: &'a Value, file: &str) -> Result<Cow<'a, Value>, ModelE
                 format!("duplicate train name \"{}\"", t.name),
             ));
         }
-        let (line_start, line_end) = line_extent(value, &t.guideway)
-            .map_err(|m| ModelError::new(file, format!("{path}.guideway"), m))?;
+        let (line_start, line_end) =
+            line_extent(value, &t.guideway, file, &format!("{path}.guideway"))?;
         let (positions, loads) = match &kind {
             TrainKind::Hslm { id } => {
-                let n = hslm_number(id)
-                    .map_err(|m| ModelError::new(file, format!("{path}.train.id"), m))?;
+                let n = hslm_number(id, file, &format!("{path}.train.id"))?;
                 let (x, p) = hslm_axles(n).ok_or_else(|| {
                     ModelError::new(
                         file,
@@ -365,8 +365,14 @@ pub fn expand<'a>(value: &'a Value, file: &str) -> Result<Cow<'a, Value>, ModelE
     Ok(Cow::Owned(out))
 }
 
-/// Start and end of guideway line `name`: its `start` plus the lengths of its span elements.
-fn line_extent(model: &Value, name: &str) -> Result<(f64, f64), String> {
+/// Start and end of guideway line `name` (named at `path` in `file`): its `start` plus the
+/// lengths of its span elements.
+fn line_extent(
+    model: &Value,
+    name: &str,
+    file: &str,
+    path: &str,
+) -> Result<(f64, f64), ModelError> {
     let lines = model
         .get("guideways")
         .and_then(Value::as_array)
@@ -375,7 +381,7 @@ fn line_extent(model: &Value, name: &str) -> Result<(f64, f64), String> {
     let line = lines
         .iter()
         .find(|g| g.get("name").and_then(Value::as_str) == Some(name))
-        .ok_or_else(|| format!("unknown guideway \"{name}\""))?;
+        .ok_or_else(|| ModelError::new(file, path, format!("unknown guideway \"{name}\"")))?;
     let start = line.get("start").and_then(Value::as_f64).unwrap_or(0.0);
     let elements = model
         .get("elements")
@@ -431,10 +437,31 @@ mod tests {
 
     #[test]
     fn ids() {
-        assert_eq!(hslm_number(&json!("A7")).unwrap(), 7);
-        assert_eq!(hslm_number(&json!(10.0)).unwrap(), 10);
-        assert!(hslm_number(&json!("A11")).is_err());
-        assert!(hslm_number(&json!(2.5)).is_err());
-        assert!(hslm_number(&json!("B1")).is_err());
+        assert_eq!(
+            hslm_number(&json!("A7"), "m.json", "$.trains[0].train.id").unwrap(),
+            7
+        );
+        assert_eq!(
+            hslm_number(&json!(10.0), "m.json", "$.trains[0].train.id").unwrap(),
+            10
+        );
+        assert!(hslm_number(&json!("A11"), "m.json", "$.trains[0].train.id").is_err());
+        assert!(hslm_number(&json!(2.5), "m.json", "$.trains[0].train.id").is_err());
+        assert!(hslm_number(&json!("B1"), "m.json", "$.trains[0].train.id").is_err());
+    }
+
+    #[test]
+    fn id_errors_name_the_file_and_path() {
+        let e = hslm_number(&json!("B1"), "m.json", "$.trains[0].train.id").unwrap_err();
+        assert_eq!(
+            (e.file.as_str(), e.path.as_str()),
+            ("m.json", "$.trains[0].train.id")
+        );
+        assert!(e.message.contains("unknown HSLM train \"B1\""), "{e}");
+        let m = json!({"guideways": [{"name": "g", "start": 2.0, "spans": ["s"]}],
+            "elements": [{"name": "s", "length": 5.0}]});
+        assert_eq!(line_extent(&m, "g", "m.json", "$.x").unwrap(), (2.0, 7.0));
+        let e = line_extent(&m, "h", "m.json", "$.trains[1].guideway").unwrap_err();
+        assert_eq!(e.path, "$.trains[1].guideway");
     }
 }
