@@ -1,50 +1,63 @@
-//! Roughness and prescribed-motion functions: the paper's four (sine in t, sine in x, tables
-//! f(t) and g(x)), a smooth bump, and values set from outside (FMU inputs).
+//! Roughness and prescribed-motion functions as the assembled system evaluates them: the paper's
+//! four (sine in t, sine in x, tables f(t) and g(x)), a smooth bump, random profiles and values
+//! set from outside (FMU inputs). A formula is the model's [`Roughness`] itself; the others hold
+//! what is built from it (a checked table, an input slot, the harmonics).
 
-use crate::model::table::Table;
-
-/// What a profile is a function of.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Arg {
-    Time,
-    Position,
-}
+use super::spectra::RandomProfile;
+use crate::error::ModelError;
+use crate::model::table::{self, Table};
+pub use crate::model::Arg;
+use crate::model::Roughness;
 
 /// A scalar function with its first two derivatives with respect to its argument.
 #[derive(Debug, Clone)]
 pub enum Profile {
-    SineT {
-        amplitude: f64,
-        omega: f64,
-        phase: f64,
-    },
-    SineX {
-        amplitude: f64,
-        wavenumber: f64,
-        phase: f64,
-    },
+    /// Sine in t, sine in x or a bump: the model's function as written.
+    Formula(Roughness),
     TableT(Table),
     TableX(Table),
-    /// (1 - cos) bump: height h over [start, start + length].
-    Bump {
-        height: f64,
-        length: f64,
-        start: f64,
-    },
     /// Value of input `k` (held or extrapolated from its derivative).
     Input(usize),
     /// A random profile from a standard spectrum.
-    Random(Box<super::spectra::RandomProfile>),
+    Random(Box<RandomProfile>),
 }
 
 impl Profile {
+    /// Build the profile of `spec` (at `path` in `file`; data files relative to `base_dir`).
+    /// `input` is the FMU input slot of an `input` function; `per_metre` the model's length
+    /// units per metre (random profiles are specified in metres).
+    pub fn new(
+        spec: &Roughness,
+        input: usize,
+        per_metre: f64,
+        base_dir: &std::path::Path,
+        file: &str,
+        path: &str,
+    ) -> Result<Profile, ModelError> {
+        Ok(match spec {
+            Roughness::SineT { .. } | Roughness::SineX { .. } => Profile::Formula(spec.clone()),
+            Roughness::Bump { length, .. } => {
+                crate::model::check::positive(file, &format!("{path}.length"), *length)?;
+                Profile::Formula(spec.clone())
+            }
+            Roughness::TableT {
+                points, file: csv, ..
+            } => Profile::TableT(table::points_or_file(points, csv, base_dir, file, path)?),
+            Roughness::TableX {
+                points, file: csv, ..
+            } => Profile::TableX(table::points_or_file(points, csv, base_dir, file, path)?),
+            Roughness::Random(r) => Profile::Random(Box::new(RandomProfile::from_spec(
+                r, per_metre, file, path,
+            )?)),
+            Roughness::Input { .. } => Profile::Input(input),
+        })
+    }
+
     pub fn arg(&self) -> Arg {
         match self {
-            Profile::SineT { .. } | Profile::TableT(_) | Profile::Input(_) => Arg::Time,
-            Profile::SineX { .. }
-            | Profile::TableX(_)
-            | Profile::Bump { .. }
-            | Profile::Random(_) => Arg::Position,
+            Profile::Formula(r) => r.arg(),
+            Profile::TableT(_) | Profile::Input(_) => Arg::Time,
+            Profile::TableX(_) | Profile::Random(_) => Arg::Position,
         }
     }
 
@@ -59,36 +72,11 @@ impl Profile {
     /// Value and derivatives at `s` (time or position); inputs come from `input`.
     pub fn eval(&self, s: f64, input: impl Fn(usize) -> (f64, f64)) -> [f64; 3] {
         match self {
-            Profile::SineT {
-                amplitude: a,
-                omega: w,
-                phase: p,
-            } => sine(*a, *w, *p, s),
-            Profile::SineX {
-                amplitude: a,
-                wavenumber: k,
-                phase: p,
-            } => sine(*a, *k, *p, s),
+            // `new` holds only formulas here.
+            Profile::Formula(r) => r.formula(s).unwrap_or([f64::NAN; 3]),
             Profile::TableT(t) | Profile::TableX(t) => {
                 let (v, d) = t.eval(s);
                 [v, d, 0.0]
-            }
-            Profile::Bump {
-                height,
-                length,
-                start,
-            } => {
-                let xi = s - start;
-                if xi <= 0.0 || xi >= *length {
-                    return [0.0, 0.0, 0.0];
-                }
-                let k = 2.0 * std::f64::consts::PI / length;
-                let (sn, cs) = (k * xi).sin_cos();
-                [
-                    0.5 * height * (1.0 - cs),
-                    0.5 * height * k * sn,
-                    0.5 * height * k * k * cs,
-                ]
             }
             Profile::Input(k) => {
                 let (v, d) = input(*k);
@@ -102,13 +90,8 @@ impl Profile {
     pub fn breakpoints(&self) -> Vec<f64> {
         match self {
             Profile::TableT(t) | Profile::TableX(t) => t.breakpoints().to_vec(),
-            Profile::Bump { length, start, .. } => vec![*start, start + length],
+            Profile::Formula(r) => r.formula_breakpoints(),
             _ => Vec::new(),
         }
     }
-}
-
-fn sine(a: f64, w: f64, p: f64, s: f64) -> [f64; 3] {
-    let (sn, cs) = (w * s + p).sin_cos();
-    [a * sn, a * w * cs, -a * w * w * sn]
 }

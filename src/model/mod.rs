@@ -160,6 +160,74 @@ pub enum TimeFunction {
     },
 }
 
+impl TimeFunction {
+    /// Check what the type cannot (a ramp rises over a positive time) and read a table, inline or
+    /// from its file (relative to `base_dir`): the checked table, or `None` for a formula.
+    pub fn read_table(
+        &self,
+        base_dir: &std::path::Path,
+        file: &str,
+        path: &str,
+    ) -> Result<Option<table::Table>, crate::error::ModelError> {
+        match self {
+            TimeFunction::Ramp { start, end, .. }
+                if end.partial_cmp(start) != Some(std::cmp::Ordering::Greater) =>
+            {
+                Err(crate::error::ModelError::new(
+                    file,
+                    format!("{path}.end"),
+                    format!("must be > start ({start}), got {end}"),
+                ))
+            }
+            TimeFunction::Table { points, file: csv } => Ok(Some(table::points_or_file(
+                points, csv, base_dir, file, path,
+            )?)),
+            _ => Ok(None),
+        }
+    }
+
+    /// Value at `t` of a formula (sine, step, ramp, constant); `None` for a table, which is
+    /// evaluated through the [`table::Table`] that [`TimeFunction::read_table`] gives.
+    #[inline]
+    pub fn formula(&self, t: f64) -> Option<f64> {
+        Some(match self {
+            TimeFunction::Sine {
+                amplitude,
+                omega,
+                phase,
+                mean,
+            } => mean + amplitude * (omega * t + phase).sin(),
+            TimeFunction::Step { value, time } => {
+                if t >= *time {
+                    *value
+                } else {
+                    0.0
+                }
+            }
+            TimeFunction::Ramp { value, start, end } => {
+                if t <= *start {
+                    0.0
+                } else if t >= *end {
+                    *value
+                } else {
+                    value * (t - start) / (end - start)
+                }
+            }
+            TimeFunction::Constant { value } => *value,
+            TimeFunction::Table { .. } => return None,
+        })
+    }
+
+    /// Kinks of a formula: a step's time, a ramp's ends (a table's are its abscissas).
+    pub fn formula_breakpoints(&self) -> Vec<f64> {
+        match self {
+            TimeFunction::Step { time, .. } => vec![*time],
+            TimeFunction::Ramp { start, end, .. } => vec![*start, *end],
+            _ => vec![],
+        }
+    }
+}
+
 /// The paper's four roughness functions, and prescribed motions; each has a `name`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
@@ -230,6 +298,82 @@ impl Roughness {
             Roughness::Random(r) => &r.name,
         }
     }
+}
+
+/// What a roughness or prescribed-motion function is a function of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Arg {
+    Time,
+    Position,
+}
+
+impl Roughness {
+    /// Time for the functions of t (and inputs), position along the track for those of x.
+    pub fn arg(&self) -> Arg {
+        match self {
+            Roughness::SineT { .. } | Roughness::TableT { .. } | Roughness::Input { .. } => {
+                Arg::Time
+            }
+            Roughness::SineX { .. }
+            | Roughness::TableX { .. }
+            | Roughness::Bump { .. }
+            | Roughness::Random(_) => Arg::Position,
+        }
+    }
+
+    /// Value and first two derivatives at `s` (time or position) of a formula (the sines, the
+    /// bump); `None` for a table, an input or a random profile, which need what is built from
+    /// them (`crate::guideway::profile::Profile`).
+    #[inline]
+    pub fn formula(&self, s: f64) -> Option<[f64; 3]> {
+        match self {
+            Roughness::SineT {
+                amplitude: a,
+                omega: w,
+                phase: p,
+                ..
+            } => Some(sine(*a, *w, *p, s)),
+            Roughness::SineX {
+                amplitude: a,
+                wavenumber: k,
+                phase: p,
+                ..
+            } => Some(sine(*a, *k, *p, s)),
+            Roughness::Bump {
+                height,
+                length,
+                start,
+                ..
+            } => {
+                let xi = s - start;
+                if xi <= 0.0 || xi >= *length {
+                    return Some([0.0, 0.0, 0.0]);
+                }
+                let k = 2.0 * std::f64::consts::PI / length;
+                let (sn, cs) = (k * xi).sin_cos();
+                Some([
+                    0.5 * height * (1.0 - cs),
+                    0.5 * height * k * sn,
+                    0.5 * height * k * k * cs,
+                ])
+            }
+            _ => None,
+        }
+    }
+
+    /// Kinks and ends of a formula in its own argument (the bump's ends).
+    pub fn formula_breakpoints(&self) -> Vec<f64> {
+        match self {
+            Roughness::Bump { length, start, .. } => vec![*start, start + length],
+            _ => Vec::new(),
+        }
+    }
+}
+
+/// `a sin(w s + p)` and its first two derivatives.
+fn sine(a: f64, w: f64, p: f64, s: f64) -> [f64; 3] {
+    let (sn, cs) = (w * s + p).sin_cos();
+    [a * sn, a * w * cs, -a * w * w * sn]
 }
 
 /// A constraint on one full DOF.

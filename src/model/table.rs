@@ -69,6 +69,24 @@ impl Table {
     }
 }
 
+/// The table of `points` inline, or of the two-column CSV file `csv` (relative to `base_dir`) when
+/// one is given; `path` is the object that holds them (`$.roughness[2]`, `$.forces[0].history`).
+pub fn points_or_file(
+    points: &[[f64; 2]],
+    csv: &Option<String>,
+    base_dir: &std::path::Path,
+    file: &str,
+    path: &str,
+) -> Result<Table, ModelError> {
+    match csv {
+        Some(name) => {
+            let pts = read_points(&base_dir.join(name), file, &format!("{path}.file"))?;
+            Table::new(&pts, &format!("{file} ({name})"), &format!("{path}.file"))
+        }
+        None => Table::new(points, file, &format!("{path}.points")),
+    }
+}
+
 /// Read a two-column CSV file (comments with '#', optional header line) into points.
 pub fn read_points(
     path: &std::path::Path,

@@ -5,8 +5,7 @@ use crate::elements::connector::{extension, point_functional};
 use crate::elements::{BuildCtx, Point};
 use crate::error::ModelError;
 use crate::guideway::PlacedSpan;
-use crate::model::table::{read_points, Table};
-use crate::model::{Constraint, FmiInput, Model, Roughness, TimeFunction};
+use crate::model::{Constraint, FmiInput, Model, Roughness};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -81,72 +80,18 @@ impl System {
         let mut pnames: HashMap<String, usize> = HashMap::new();
         for (k, r) in model.roughness.iter().enumerate() {
             let path = format!("$.roughness[{k}]");
-            let table = |points: &Vec<[f64; 2]>, f: &Option<String>| -> Result<Table, ModelError> {
-                match f {
-                    Some(name) => {
-                        let pts = read_points(&base_dir.join(name), file, &format!("{path}.file"))?;
-                        Table::new(&pts, &format!("{file} ({name})"), &format!("{path}.file"))
-                    }
-                    None => Table::new(points, file, &format!("{path}.points")),
-                }
+            let input = match r {
+                Roughness::Input { name } => fmi_inputs
+                    .iter()
+                    .position(
+                        |i| matches!(i, FmiInput::Roughness { roughness, .. } if roughness == name),
+                    )
+                    .unwrap_or(usize::MAX),
+                _ => usize::MAX,
             };
-            let p = match r {
-                Roughness::SineT {
-                    amplitude,
-                    omega,
-                    phase,
-                    ..
-                } => Profile::SineT {
-                    amplitude: *amplitude,
-                    omega: *omega,
-                    phase: *phase,
-                },
-                Roughness::SineX {
-                    amplitude,
-                    wavenumber,
-                    phase,
-                    ..
-                } => Profile::SineX {
-                    amplitude: *amplitude,
-                    wavenumber: *wavenumber,
-                    phase: *phase,
-                },
-                Roughness::TableT {
-                    points, file: f, ..
-                } => Profile::TableT(table(points, f)?),
-                Roughness::TableX {
-                    points, file: f, ..
-                } => Profile::TableX(table(points, f)?),
-                Roughness::Bump {
-                    height,
-                    length,
-                    start,
-                    ..
-                } => {
-                    crate::elements::positive(file, &format!("{path}.length"), *length)?;
-                    Profile::Bump {
-                        height: *height,
-                        length: *length,
-                        start: *start,
-                    }
-                }
-                Roughness::Random(spec) => {
-                    let per_metre = 1.0
-                        / crate::units::unit_of(model.units, crate::units::Quantity::Length).factor;
-                    Profile::Random(Box::new(
-                        crate::guideway::spectra::RandomProfile::from_spec(
-                            spec, per_metre, file, &path,
-                        )?,
-                    ))
-                }
-                Roughness::Input { name } => {
-                    let slot = fmi_inputs
-                        .iter()
-                        .position(|i| matches!(i, FmiInput::Roughness { roughness, .. } if roughness == name))
-                        .unwrap_or(usize::MAX);
-                    Profile::Input(slot)
-                }
-            };
+            let per_metre =
+                1.0 / crate::units::unit_of(model.units, crate::units::Quantity::Length).factor;
+            let p = Profile::new(r, input, per_metre, base_dir, file, &path)?;
             if pnames.insert(r.name().to_string(), k).is_some() {
                 return Err(ModelError::new(
                     file,
@@ -468,7 +413,7 @@ impl System {
                 &f.direction,
                 &path,
             )?;
-            let history = time_fn(&f.history, base_dir, file, &format!("{path}.history"))?;
+            let history = TimeFn::new(&f.history, base_dir, file, &format!("{path}.history"))?;
             forces.push(ExtForce { lin, history });
         }
         let mut input_forces = Vec::new();
@@ -592,55 +537,4 @@ fn push_profile_events(p: &Profile, x0: f64, motion: &Motion, events: &mut Vec<f
                 .filter_map(|x| motion.passing_time(x0, x)),
         ),
     }
-}
-
-fn time_fn(
-    f: &TimeFunction,
-    base_dir: &Path,
-    file: &str,
-    path: &str,
-) -> Result<TimeFn, ModelError> {
-    Ok(match f {
-        TimeFunction::Sine {
-            amplitude,
-            omega,
-            phase,
-            mean,
-        } => TimeFn::Sine {
-            amplitude: *amplitude,
-            omega: *omega,
-            phase: *phase,
-            mean: *mean,
-        },
-        TimeFunction::Step { value, time } => TimeFn::Step {
-            value: *value,
-            time: *time,
-        },
-        TimeFunction::Ramp { value, start, end } => {
-            if end.partial_cmp(start) != Some(std::cmp::Ordering::Greater) {
-                return Err(ModelError::new(
-                    file,
-                    format!("{path}.end"),
-                    format!("must be > start ({start}), got {end}"),
-                ));
-            }
-            TimeFn::Ramp {
-                value: *value,
-                start: *start,
-                end: *end,
-            }
-        }
-        TimeFunction::Constant { value } => TimeFn::Constant(*value),
-        TimeFunction::Table { points, file: f } => match f {
-            Some(name) => {
-                let pts = read_points(&base_dir.join(name), file, &format!("{path}.file"))?;
-                TimeFn::Table(Table::new(
-                    &pts,
-                    &format!("{file} ({name})"),
-                    &format!("{path}.file"),
-                )?)
-            }
-            None => TimeFn::Table(Table::new(points, file, &format!("{path}.points"))?),
-        },
-    })
 }

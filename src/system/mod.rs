@@ -29,6 +29,8 @@ use crate::error::IntegratorError;
 use crate::guideway::profile::{Arg, Profile};
 use crate::guideway::{mode_shapes, Line, Motion};
 use crate::integrators::Dynamics;
+use crate::model::table::Table;
+use crate::model::TimeFunction;
 use crate::units::UnitSystem;
 use mass::{MassSolver, Row};
 
@@ -67,63 +69,37 @@ pub struct Func {
     pub scale: f64,
 }
 
-/// A time history.
+/// A time history: the model's formula as written, or its table read and checked once.
 #[derive(Debug, Clone)]
 pub enum TimeFn {
-    Sine {
-        amplitude: f64,
-        omega: f64,
-        phase: f64,
-        mean: f64,
-    },
-    Step {
-        value: f64,
-        time: f64,
-    },
-    Ramp {
-        value: f64,
-        start: f64,
-        end: f64,
-    },
-    Constant(f64),
-    Table(crate::model::table::Table),
+    Formula(TimeFunction),
+    Table(Table),
 }
 
 impl TimeFn {
+    /// The history of `f` (at `path` in `file`; a table's file relative to `base_dir`).
+    pub fn new(
+        f: &TimeFunction,
+        base_dir: &std::path::Path,
+        file: &str,
+        path: &str,
+    ) -> Result<TimeFn, crate::error::ModelError> {
+        Ok(match f.read_table(base_dir, file, path)? {
+            Some(table) => TimeFn::Table(table),
+            None => TimeFn::Formula(f.clone()),
+        })
+    }
     pub fn eval(&self, t: f64) -> f64 {
         match self {
-            TimeFn::Sine {
-                amplitude,
-                omega,
-                phase,
-                mean,
-            } => mean + amplitude * (omega * t + phase).sin(),
-            TimeFn::Step { value, time } => {
-                if t >= *time {
-                    *value
-                } else {
-                    0.0
-                }
-            }
-            TimeFn::Ramp { value, start, end } => {
-                if t <= *start {
-                    0.0
-                } else if t >= *end {
-                    *value
-                } else {
-                    value * (t - start) / (end - start)
-                }
-            }
-            TimeFn::Constant(v) => *v,
+            // `new` holds only formulas here.
+            TimeFn::Formula(f) => f.formula(t).unwrap_or(f64::NAN),
             TimeFn::Table(tab) => tab.eval(t).0,
         }
     }
     pub fn breakpoints(&self) -> Vec<f64> {
         match self {
-            TimeFn::Step { time, .. } => vec![*time],
-            TimeFn::Ramp { start, end, .. } => vec![*start, *end],
+            TimeFn::Formula(f) => f.formula_breakpoints(),
             TimeFn::Table(tab) => tab.breakpoints().to_vec(),
-            _ => vec![],
         }
     }
 }
