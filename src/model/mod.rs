@@ -709,3 +709,76 @@ pub fn schema(element_types: serde_json::Map<String, Value>) -> serde_json::Valu
     }
     root
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn time_formulas_match_their_closed_forms() {
+        let ramp = TimeFunction::Ramp {
+            value: 4.0,
+            start: 1.0,
+            end: 3.0,
+        };
+        assert_eq!(ramp.formula(0.5), Some(0.0));
+        assert_eq!(ramp.formula(2.0), Some(2.0));
+        assert_eq!(ramp.formula(9.0), Some(4.0));
+        assert_eq!(ramp.formula_breakpoints(), vec![1.0, 3.0]);
+        let sine = TimeFunction::Sine {
+            amplitude: 2.0,
+            omega: 3.0,
+            phase: 0.5,
+            mean: 1.0,
+        };
+        assert_eq!(sine.formula(0.25), Some(1.0 + 2.0 * (0.75f64 + 0.5).sin()));
+        let table = TimeFunction::Table {
+            points: vec![[0.0, 1.0], [1.0, 3.0]],
+            file: None,
+        };
+        assert_eq!(table.formula(0.5), None);
+        let t = table.read_table(std::path::Path::new("."), "m.json", "$.forces[0].history");
+        assert_eq!(t.unwrap().unwrap().eval(0.5), (2.0, 2.0));
+        let flat = TimeFunction::Ramp {
+            value: 1.0,
+            start: 2.0,
+            end: 2.0,
+        };
+        let e = flat
+            .read_table(std::path::Path::new("."), "m.json", "$.forces[0].history")
+            .unwrap_err();
+        assert_eq!(e.path, "$.forces[0].history.end");
+    }
+
+    #[test]
+    fn roughness_formulas_and_their_derivatives() {
+        // The bump (1 - cos)/2: its height at the middle, flat there, curvature -h (2 pi/L)^2 / 2.
+        let bump = Roughness::Bump {
+            name: "b".into(),
+            height: 0.02,
+            length: 4.0,
+            start: 1.0,
+        };
+        let [z, dz, ddz] = bump.formula(3.0).unwrap();
+        let k = 2.0 * std::f64::consts::PI / 4.0;
+        assert!((z - 0.02).abs() < 1e-15 && dz.abs() < 1e-15);
+        assert!((ddz + 0.01 * k * k).abs() < 1e-15);
+        assert_eq!(bump.formula(0.5), Some([0.0; 3]));
+        assert_eq!(bump.formula_breakpoints(), vec![1.0, 5.0]);
+        assert_eq!(bump.arg(), Arg::Position);
+        // A sine of x: derivatives against central differences.
+        let s = Roughness::SineX {
+            name: "s".into(),
+            amplitude: 0.01,
+            wavenumber: 2.0,
+            phase: 0.3,
+        };
+        let f = |x: f64| s.formula(x).unwrap();
+        let (x, h) = (0.7, 1e-5);
+        let d = (f(x + h)[0] - f(x - h)[0]) / (2.0 * h);
+        let dd = (f(x + h)[1] - f(x - h)[1]) / (2.0 * h);
+        assert!((f(x)[1] - d).abs() < 1e-9 && (f(x)[2] - dd).abs() < 1e-9);
+        let input = Roughness::Input { name: "u".into() };
+        assert_eq!((input.formula(0.0), input.arg()), (None, Arg::Time));
+    }
+}
