@@ -227,22 +227,7 @@ pub fn expand<'a>(value: &'a Value, file: &str) -> Result<Cow<'a, Value>, ModelE
     let mut end_time: Option<f64> = None;
     // Axle nodes may share no name with a node, element, probe or meter: channel names
     // (`<axle>.z`) would clash, and the clash is best named here, at the train.
-    let names_in = |ptr: &str| -> Vec<String> {
-        value
-            .pointer(ptr)
-            .and_then(Value::as_array)
-            .map(|a| {
-                a.iter()
-                    .filter_map(|n| n.get("name").and_then(Value::as_str).map(str::to_string))
-                    .collect()
-            })
-            .unwrap_or_default()
-    };
-    let mut taken: std::collections::HashSet<String> =
-        ["/nodes", "/elements", "/outputs/probes", "/outputs/comfort"]
-            .iter()
-            .flat_map(|p| names_in(p))
-            .collect();
+    let mut taken = names_taken(value);
     let mut names = std::collections::HashSet::new();
     for (k, tv) in trains.iter().enumerate() {
         let path = format!("$.trains[{k}]");
@@ -258,51 +243,7 @@ pub fn expand<'a>(value: &'a Value, file: &str) -> Result<Cow<'a, Value>, ModelE
         }
         let (line_start, line_end) =
             line_extent(value, &t.guideway, file, &format!("{path}.guideway"))?;
-        let (positions, loads) = match &kind {
-            TrainKind::Hslm { id } => {
-                let n = hslm_number(id, file, &format!("{path}.train.id"))?;
-                let (x, p) = hslm_axles(n).ok_or_else(|| {
-                    ModelError::new(
-                        file,
-                        format!("{path}.train.id"),
-                        format!("no HSLM train {n}"),
-                    )
-                })?;
-                (
-                    x.iter().map(|m| m / len_factor).collect::<Vec<f64>>(),
-                    p.iter()
-                        .map(|kn| kn * 1e3 / force_factor)
-                        .collect::<Vec<f64>>(),
-                )
-            }
-            TrainKind::Axles { positions, loads } => {
-                let pp = format!("{path}.train.positions");
-                if positions.is_empty() {
-                    return Err(ModelError::new(file, pp, "a train needs at least one axle"));
-                }
-                if loads.len() != positions.len() {
-                    return Err(ModelError::new(
-                        file,
-                        format!("{path}.train.loads"),
-                        format!("{} loads for {} positions", loads.len(), positions.len()),
-                    ));
-                }
-                for (j, &x) in positions.iter().enumerate() {
-                    super::check::finite(file, &format!("{pp}[{j}]"), x)?;
-                    if j > 0 && x <= positions[j - 1] {
-                        return Err(ModelError::new(
-                            file,
-                            format!("{pp}[{j}]"),
-                            format!("axle positions must increase (distance behind the reference point), got {} after {}", x, positions[j - 1]),
-                        ));
-                    }
-                }
-                for (j, &p) in loads.iter().enumerate() {
-                    super::check::finite(file, &format!("{path}.train.loads[{j}]"), p)?;
-                }
-                (positions.clone(), loads.clone())
-            }
-        };
+        let (positions, loads) = axles(&kind, len_factor, force_factor, file, &path)?;
         let x0 = match t.x0 {
             Some(x) => super::check::finite(file, &format!("{path}.x0"), x)?,
             None => line_start,
@@ -363,6 +304,81 @@ pub fn expand<'a>(value: &'a Value, file: &str) -> Result<Cow<'a, Value>, ModelE
         }
     }
     Ok(Cow::Owned(out))
+}
+
+/// Axle positions (behind the reference point) and loads of a train, in model units; `path` is
+/// the train's (`$.trains[0]`).
+fn axles(
+    kind: &TrainKind,
+    len_factor: f64,
+    force_factor: f64,
+    file: &str,
+    path: &str,
+) -> Result<(Vec<f64>, Vec<f64>), ModelError> {
+    Ok(match kind {
+        TrainKind::Hslm { id } => {
+            let n = hslm_number(id, file, &format!("{path}.train.id"))?;
+            let (x, p) = hslm_axles(n).ok_or_else(|| {
+                ModelError::new(
+                    file,
+                    format!("{path}.train.id"),
+                    format!("no HSLM train {n}"),
+                )
+            })?;
+            (
+                x.iter().map(|m| m / len_factor).collect::<Vec<f64>>(),
+                p.iter()
+                    .map(|kn| kn * 1e3 / force_factor)
+                    .collect::<Vec<f64>>(),
+            )
+        }
+        TrainKind::Axles { positions, loads } => {
+            let pp = format!("{path}.train.positions");
+            if positions.is_empty() {
+                return Err(ModelError::new(file, pp, "a train needs at least one axle"));
+            }
+            if loads.len() != positions.len() {
+                return Err(ModelError::new(
+                    file,
+                    format!("{path}.train.loads"),
+                    format!("{} loads for {} positions", loads.len(), positions.len()),
+                ));
+            }
+            for (j, &x) in positions.iter().enumerate() {
+                super::check::finite(file, &format!("{pp}[{j}]"), x)?;
+                if j > 0 && x <= positions[j - 1] {
+                    return Err(ModelError::new(
+                        file,
+                        format!("{pp}[{j}]"),
+                        format!("axle positions must increase (distance behind the reference point), got {} after {}", x, positions[j - 1]),
+                    ));
+                }
+            }
+            for (j, &p) in loads.iter().enumerate() {
+                super::check::finite(file, &format!("{path}.train.loads[{j}]"), p)?;
+            }
+            (positions.clone(), loads.clone())
+        }
+    })
+}
+
+/// The names of the model's nodes, elements, probes and comfort meters.
+fn names_taken(value: &Value) -> std::collections::HashSet<String> {
+    let names_in = |ptr: &str| -> Vec<String> {
+        value
+            .pointer(ptr)
+            .and_then(Value::as_array)
+            .map(|a| {
+                a.iter()
+                    .filter_map(|n| n.get("name").and_then(Value::as_str).map(str::to_string))
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    ["/nodes", "/elements", "/outputs/probes", "/outputs/comfort"]
+        .iter()
+        .flat_map(|p| names_in(p))
+        .collect()
 }
 
 /// Start and end of guideway line `name` (named at `path` in `file`): its `start` plus the
