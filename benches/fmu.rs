@@ -11,7 +11,8 @@ mod common;
 use common::{examples_dir, median, BenchResult, Flags};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
-use guideway::sim::{Causality, Simulation};
+use guideway::interface::Causality;
+use guideway::sim::Simulation;
 use std::path::PathBuf;
 use std::time::Instant;
 

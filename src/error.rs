@@ -144,6 +144,10 @@ pub enum Error {
     #[cfg(test)]
     #[error(transparent)]
     Mock(#[from] crate::fmi2::mock::MockError),
+    #[error(transparent)]
+    Interface(#[from] crate::interface::InterfaceError),
+    #[error(transparent)]
+    Sim(#[from] crate::sim::SimError),
     #[error("{path}: {message}")]
     Io { path: PathBuf, message: String },
     /// Untyped; going away as the layers that still use it get their own enum.
@@ -169,6 +173,8 @@ impl Error {
             | Error::Metrics(_)
             | Error::Output(_)
             | Error::Export(_)
+            | Error::Interface(_)
+            | Error::Sim(_)
             | Error::Usage(_) => Kind::Invalid,
             #[cfg(test)]
             Error::Mock(_) => Kind::Invalid,

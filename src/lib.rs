@@ -11,6 +11,7 @@ pub mod fmi2;
 pub mod fmu;
 pub mod guideway;
 pub mod integrators;
+pub mod interface;
 pub mod limits;
 pub mod metrics;
 pub mod model;

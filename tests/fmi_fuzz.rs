@@ -29,7 +29,8 @@
 #![allow(non_snake_case)]
 
 use fmi_sys::fmi2::*;
-use guideway::sim::{Causality, Simulation, Variability};
+use guideway::interface::{Causality, Variability};
+use guideway::sim::Simulation;
 use libloading::Library;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::{Path, PathBuf};

@@ -7,7 +7,8 @@
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::{FmiImport, FmiStatus};
-use guideway::sim::{Causality, Simulation};
+use guideway::interface::Causality;
+use guideway::sim::Simulation;
 use std::path::{Path, PathBuf};
 
 mod common;

@@ -7,7 +7,7 @@
 use super::blob::{self, BlobError};
 use super::machine::{self, Function, State};
 use super::{FmiError, FmuModel, LogCategory, Status};
-use crate::sim::{Causality, Variability};
+use crate::interface::Causality;
 use serde::{Deserialize, Serialize};
 
 /// A value set before initialization, replayed if initialization has to be redone.
@@ -121,7 +121,7 @@ impl<M: FmuModel> Instance<M> {
     /// errors are always passed on: the standard says the logger was called when a function
     /// answers them (FMI 2.0 section 2.1.3).
     pub fn log(&mut self, status: Status, message: String) {
-        let cat = LogCategory::for_status(status);
+        let cat = super::log_category(status);
         let always = status >= Status::Error;
         if always || (self.logging_on && self.categories[cat.index()]) {
             self.messages.push((status, cat, message));
@@ -249,7 +249,7 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    fn var(&self, vr: u32) -> Result<&crate::sim::Variable, FmiError> {
+    fn var(&self, vr: u32) -> Result<&crate::interface::Variable, FmiError> {
         self.model
             .variables()
             .get(vr as usize)
@@ -276,29 +276,13 @@ impl<M: FmuModel> Instance<M> {
         // Check all first, so that a refused call changes nothing.
         for (&vr, &v) in vrs.iter().zip(values) {
             let var = self.var(vr)?;
-            if !v.is_finite() {
-                return Err(FmiError::error(format!(
-                    "{} (vr {vr}): value {v} is not finite",
-                    var.name
-                )));
-            }
-            let allowed = match (var.causality, var.variability, self.machine) {
-                (Causality::Output, _, _) => false,
-                (Causality::Input, _, _) => true,
-                (Causality::Parameter, _, State::Instantiated | State::InitializationMode) => true,
-                (Causality::Parameter, Variability::Tunable, State::StepComplete) => true,
-                (Causality::Parameter, _, _) => false,
-            };
-            if !allowed {
-                let why = match var.causality {
-                    Causality::Output => "is an output (calculated, not settable)".to_string(),
-                    _ => format!(
-                        "is a {:?} parameter and cannot change after initialization",
-                        var.variability
-                    ),
-                };
-                return Err(FmiError::error(format!("{} (vr {vr}) {why}", var.name)));
-            }
+            // Past initialization (the machine lets fmi2SetReal through in StepComplete only).
+            let initialized = !matches!(
+                self.machine,
+                State::Instantiated | State::InitializationMode
+            );
+            crate::interface::check_set(var, v, initialized)
+                .map_err(|r| FmiError::error(r.message(&var.name, &format!(" (vr {vr})"))))?;
         }
         self.set_all(
             vrs.iter()
@@ -334,7 +318,7 @@ impl<M: FmuModel> Instance<M> {
         vr: u32,
         order: i32,
         want: Causality,
-    ) -> Result<&crate::sim::Variable, FmiError> {
+    ) -> Result<&crate::interface::Variable, FmiError> {
         let var = self.var(vr)?;
         if var.causality != want {
             return Err(FmiError::error(format!(

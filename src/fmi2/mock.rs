@@ -4,7 +4,8 @@
 
 use super::FmuModel;
 use crate::error::{Error, IntegratorError};
-use crate::sim::{Causality, Experiment, InputValue, Variability, Variable};
+use crate::interface::{Causality, Experiment, Variability, Variable};
+use crate::sim::InputValue;
 use crate::units::Quantity;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -157,7 +158,7 @@ impl FmuModel for Mock {
     fn load(resources: &Path) -> crate::Result<(Self, String)> {
         let path = resources.join("model.json");
         let bytes = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
-        Ok((Mock::new(), crate::sim::model_guid(&bytes)))
+        Ok((Mock::new(), crate::interface::model_guid(&bytes)))
     }
     fn variables(&self) -> &[Variable] {
         &self.vars

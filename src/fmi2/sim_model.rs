@@ -2,11 +2,9 @@
 
 use super::FmuModel;
 use crate::error::Error;
-use crate::sim::{package_guid, Experiment, SimState, Simulation, Variable};
+use crate::interface::{package_guid, Experiment, Variable, MODEL_FILE};
+use crate::sim::{SimState, Simulation};
 use std::path::Path;
-
-/// The model file inside an FMU's `resources` directory.
-pub const MODEL_FILE: &str = "model.json";
 
 impl FmuModel for Simulation {
     type State = SimState;

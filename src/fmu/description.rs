@@ -2,8 +2,8 @@
 //! [`Variable`] list and lowered to XML in schema order.
 
 use super::xml::Element;
-use crate::fmi2::LogCategory;
-use crate::sim::{Causality, Experiment, Variability, Variable};
+use crate::interface::LogCategory;
+use crate::interface::{Causality, Experiment, Variability, Variable};
 use crate::units::{unit_of, Quantity, UnitDef, UnitSystem};
 
 /// The whole description.

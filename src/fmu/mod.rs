@@ -2,7 +2,7 @@
 //!
 //! No compiler runs: every FMU carries the same engine library (`binaries/linux64/<ID>.so`) and
 //! its model as data (`resources/model.json` plus the data files it references). The GUID in
-//! modelDescription.xml is [`crate::sim::package_guid`] of the model and data files as packed,
+//! modelDescription.xml is [`crate::interface::package_guid`] of the model and data files as packed,
 //! which fmi2Instantiate checks.
 
 pub mod description;
@@ -13,8 +13,9 @@ pub mod xml;
 pub use error::{ExportError, SspError};
 
 use crate::error::{Error, Result};
-use crate::fmi2::sim_model::MODEL_FILE;
-use crate::sim::{package_guid, Causality, Simulation};
+use crate::interface::MODEL_FILE;
+use crate::interface::{package_guid, Causality};
+use crate::sim::Simulation;
 use crate::units::unit_of;
 use description::ModelDescription;
 use std::io::{Read, Write};
@@ -271,7 +272,7 @@ fn data_entries(
     // (packed name, JSON path, source)
     let mut packed: Vec<(String, String, PathBuf)> = Vec::new();
     for (json, rel) in data_file_refs(sim) {
-        let inside = crate::sim::resource_name(&rel).ok_or_else(|| {
+        let inside = crate::interface::resource_name(&rel).ok_or_else(|| {
             refuse(
                 &json,
                 &rel,
@@ -516,8 +517,8 @@ pub fn info(fmu_path: &Path) -> Result<String> {
     let mut resources = Vec::new();
     let model_text = String::from_utf8_lossy(&model).into_owned();
     if let Ok((_, m)) = crate::sim::parse_model(&model_text, MODEL_FILE) {
-        for rel in crate::sim::data_files_of(&m) {
-            if let Some(name) = crate::sim::resource_name(&rel) {
+        for rel in crate::interface::data_files_of(&m) {
+            if let Some(name) = crate::interface::resource_name(&rel) {
                 if !resources
                     .iter()
                     .any(|(n, _): &(String, Vec<u8>)| *n == name)
@@ -581,14 +582,20 @@ mod tests {
     #[test]
     fn data_files_stay_inside_resources() {
         assert_eq!(
-            crate::sim::resource_name(Path::new("data/road.csv")).as_deref(),
+            crate::interface::resource_name(Path::new("data/road.csv")).as_deref(),
             Some("data/road.csv")
         );
         assert_eq!(
-            crate::sim::resource_name(Path::new("./road.csv")).as_deref(),
+            crate::interface::resource_name(Path::new("./road.csv")).as_deref(),
             Some("road.csv")
         );
-        assert_eq!(crate::sim::resource_name(Path::new("../road.csv")), None);
-        assert_eq!(crate::sim::resource_name(Path::new("/abs/road.csv")), None);
+        assert_eq!(
+            crate::interface::resource_name(Path::new("../road.csv")),
+            None
+        );
+        assert_eq!(
+            crate::interface::resource_name(Path::new("/abs/road.csv")),
+            None
+        );
     }
 }

@@ -98,6 +98,20 @@ pub fn get_number(root: &Value, path: &str) -> Result<f64, String> {
     }
 }
 
+/// Read a number at `path` of the model file's JSON or, where the file leaves it out, the
+/// documented default from the typed `model`. A failure reports the typed model's error: it has
+/// every key, so a typo gets its "did you mean".
+pub fn get_number_or_default(
+    source: &Value,
+    model: &crate::model::Model,
+    path: &str,
+) -> Result<f64, String> {
+    get_number(source, path).or_else(|e| {
+        let typed = serde_json::to_value(model).map_err(|_| e)?;
+        get_number(&typed, path)
+    })
+}
+
 /// For a path that ends in a key the file does not have: "; did you mean ..." with the closest
 /// key present at that level, or nothing.
 fn key_hint(root: &Value, path: &str) -> String {

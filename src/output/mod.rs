@@ -4,6 +4,7 @@
 
 pub mod csv;
 pub mod meta;
+pub mod meters;
 pub mod plot;
 pub mod write;
 

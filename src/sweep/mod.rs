@@ -427,14 +427,9 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
     // Fail fast on what would fail every case: a broken model, an unknown channel, a path that
     // is not a numeric model value.
     let sim = probe_simulation(spec, &base, &channels)?;
-    {
-        let typed = serde_json::to_value(sim.model()).unwrap_or(Value::Null);
-        for p in &paths {
-            if let Err(e) = crate::model::path::get_number(&base, p) {
-                crate::model::path::get_number(&typed, p)
-                    .map_err(|_| Error::Usage(format!("parameter {p}: {e}")))?;
-            }
-        }
+    for p in &paths {
+        crate::model::path::get_number_or_default(&base, sim.model(), p)
+            .map_err(|e| Error::Usage(format!("parameter {p}: {e}")))?;
     }
     std::fs::create_dir_all(&spec.out).map_err(|e| {
         Error::io(

@@ -19,6 +19,8 @@ pub mod banded;
 pub mod build;
 pub mod dofmap;
 pub mod mass;
+pub mod stability;
+pub mod statics;
 
 pub use dofmap::DofMap;
 

@@ -112,7 +112,7 @@ fn resources(content: &str) -> (tempfile::TempDir, PathBuf, String) {
     let res = dir.path().join("an FMU dir €").join("resources");
     std::fs::create_dir_all(&res).unwrap();
     std::fs::write(res.join("model.json"), content).unwrap();
-    let guid = crate::sim::model_guid(content.as_bytes());
+    let guid = crate::interface::model_guid(content.as_bytes());
     (dir, res, guid)
 }
 use std::path::PathBuf;

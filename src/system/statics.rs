@@ -1,0 +1,186 @@
+//! The static equilibrium `a(q, 0) = 0` of the reduced equations at rest (`"initial":
+//! "static"`): Newton with a central-difference Jacobian, dense up to
+//! [`crate::limits::MAX_DENSE_DOFS`] independent DOFs, banded above.
+
+use super::System;
+use crate::error::IntegratorError;
+use crate::integrators::Dynamics;
+
+/// What the size limits name.
+const JACOBIAN: &str = "the Jacobian of the static equilibrium solve";
+/// What they suggest instead.
+const INSTEAD: &str = "use \"initial\": \"zero\" (or \"values\", or a state file from a settling run written by simulate --save-state)";
+/// Newton iterations before giving up.
+const ITERATIONS: usize = 60;
+
+/// The static displacements at time `t`: dense Newton up to [`crate::limits::MAX_DENSE_DOFS`]
+/// independent DOFs, banded above.
+pub fn equilibrium(sys: &mut System, t: f64) -> Result<Vec<f64>, IntegratorError> {
+    let banded = sys.nfree() > crate::limits::MAX_DENSE_DOFS;
+    solve(sys, t, banded)
+}
+
+/// The static displacements by the dense or the banded Newton iteration (both are public so
+/// that tests can hold the banded path against the dense one on a small model).
+pub fn solve(sys: &mut System, t: f64, banded: bool) -> Result<Vec<f64>, IntegratorError> {
+    let r = if banded {
+        solve_banded(sys, t)
+    } else {
+        solve_dense(sys, t)
+    };
+    sys.invalidate();
+    r
+}
+
+/// Newton on the reduced accelerations at rest: a(q, 0) = 0, central-difference Jacobian
+/// (central, so that a one-sided contact exactly at touch still shows half its stiffness).
+fn solve_dense(sys: &mut System, t: f64) -> Result<Vec<f64>, IntegratorError> {
+    let n = sys.nfree();
+    let zero = vec![0.0; n];
+    let mut q = vec![0.0; n];
+    let mut a = vec![0.0; n];
+    let mut ap = vec![0.0; n];
+    let mut am = vec![0.0; n];
+    // Checked at load too (`band` and the size checks); here so that no path reaches the
+    // allocation.
+    crate::limits::check_dense(n, JACOBIAN, INSTEAD).map_err(IntegratorError::TooLarge)?;
+    for it in 0..ITERATIONS {
+        sys.accel(t, &q, &zero, &mut a)?;
+        let mut jac = nalgebra::DMatrix::<f64>::zeros(n, n);
+        for j in 0..n {
+            let h = 1e-7 * q[j].abs().max(1e-3);
+            let keep = q[j];
+            q[j] = keep + h;
+            sys.accel(t, &q, &zero, &mut ap)?;
+            q[j] = keep - h;
+            sys.accel(t, &q, &zero, &mut am)?;
+            q[j] = keep;
+            for i in 0..n {
+                jac[(i, j)] = (ap[i] - am[i]) / (2.0 * h);
+            }
+        }
+        let rhs = nalgebra::DVector::from_iterator(n, a.iter().map(|x| -x));
+        let dq = jac.lu().solve(&rhs).ok_or_else(|| singular(t))?;
+        let mut big = 0.0f64;
+        for (qi, d) in q.iter_mut().zip(dq.iter()) {
+            *qi += d;
+            big = big.max(d.abs() / qi.abs().max(1e-6));
+        }
+        check_finite(sys, &q, t)?;
+        if big < 1e-10 && it > 0 {
+            return Ok(q);
+        }
+    }
+    Err(not_converged(&a, t))
+}
+
+/// The Newton iteration of [`solve_dense`] with a banded Jacobian in the reverse Cuthill-McKee
+/// order of the structural pattern ([`crate::system::banded`]): `2 (2b + 1)` evaluations and
+/// `n (3b + 1)` numbers per Jacobian instead of `2n` and `n^2`.
+fn solve_banded(sys: &mut System, t: f64) -> Result<Vec<f64>, IntegratorError> {
+    use crate::system::banded::BandLu;
+    let n = sys.nfree();
+    let (perm, b) = band(sys, t)?;
+    let zero = vec![0.0; n];
+    let mut q = vec![0.0; n];
+    let mut a = vec![0.0; n];
+    let mut ap = vec![0.0; n];
+    let mut am = vec![0.0; n];
+    let mut x = vec![0.0; n];
+    let mut group: Vec<(usize, f64, f64)> = Vec::new();
+    let stride = 2 * b + 1;
+    for it in 0..ITERATIONS {
+        sys.accel(t, &q, &zero, &mut a)?;
+        let mut jac = BandLu::zeros(n, b);
+        // Columns `stride` apart touch disjoint rows: perturb them together.
+        for c in 0..stride.min(n) {
+            group.clear();
+            for p in (c..n).step_by(stride) {
+                let j = perm[p];
+                group.push((p, q[j], 1e-7 * q[j].abs().max(1e-3)));
+            }
+            for &(p, keep, h) in &group {
+                q[perm[p]] = keep + h;
+            }
+            sys.accel(t, &q, &zero, &mut ap)?;
+            for &(p, keep, h) in &group {
+                q[perm[p]] = keep - h;
+            }
+            sys.accel(t, &q, &zero, &mut am)?;
+            for &(p, keep, h) in &group {
+                q[perm[p]] = keep;
+                let lo = p.saturating_sub(b);
+                let hi = (p + b).min(n - 1);
+                for (r, &i) in perm.iter().enumerate().take(hi + 1).skip(lo) {
+                    jac.set(r, p, (ap[i] - am[i]) / (2.0 * h));
+                }
+            }
+        }
+        if !jac.factor() {
+            return Err(singular(t));
+        }
+        for (r, &i) in perm.iter().enumerate() {
+            x[r] = -a[i];
+        }
+        jac.solve(&mut x);
+        let mut big = 0.0f64;
+        for (r, &i) in perm.iter().enumerate() {
+            q[i] += x[r];
+            big = big.max(x[r].abs() / q[i].abs().max(1e-6));
+        }
+        check_finite(sys, &q, t)?;
+        if big < 1e-10 && it > 0 {
+            return Ok(q);
+        }
+    }
+    Err(not_converged(&a, t))
+}
+
+/// The band ordering of the static Jacobian (`perm[new] = old`, half bandwidth), refused past
+/// [`crate::limits::check_band`]'s limits.
+pub fn band(sys: &mut System, t: f64) -> Result<(Vec<usize>, usize), IntegratorError> {
+    let n = sys.nfree();
+    let max_entries = crate::limits::max_pattern_entries(n);
+    let pattern = sys.jacobian_pattern(t, max_entries);
+    sys.invalidate_all();
+    let adj = pattern?.ok_or_else(|| {
+        IntegratorError::TooLarge(crate::limits::LimitError::Pattern {
+            what: JACOBIAN.into(),
+            n,
+            max_entries,
+            instead: INSTEAD.into(),
+        })
+    })?;
+    let perm = crate::system::banded::rcm(&adj);
+    let b = crate::system::banded::bandwidth(&adj, &perm);
+    crate::limits::check_band(n, b, JACOBIAN, INSTEAD).map_err(IntegratorError::TooLarge)?;
+    Ok((perm, b))
+}
+
+fn singular(t: f64) -> IntegratorError {
+    IntegratorError::Singular {
+        what: "static equilibrium (a DOF without stiffness, e.g. a free rigid-body mode?)".into(),
+        t,
+    }
+}
+
+/// The first non-finite displacement, named.
+fn check_finite(sys: &System, q: &[f64], t: f64) -> Result<(), IntegratorError> {
+    match q.iter().position(|x| !x.is_finite()) {
+        Some(i) => Err(IntegratorError::NonFinite {
+            t,
+            dof: sys.dof_name(i),
+            value: q[i],
+            step: 0.0,
+        }),
+        None => Ok(()),
+    }
+}
+
+fn not_converged(a: &[f64], t: f64) -> IntegratorError {
+    IntegratorError::NewtonFailed {
+        t,
+        iterations: ITERATIONS,
+        residual: a.iter().fold(0.0, |m: f64, x| m.max(x.abs())),
+    }
+}
