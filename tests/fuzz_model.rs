@@ -372,7 +372,7 @@ proptest! {
 
 /// Loading a model with an FMI input runs `find_feedthrough`, which evaluates the accelerations;
 /// a DOF without mass gives `IntegratorError::SingularMass`, returned from `from_json_str`
-/// without the file name (src/sim.rs, `find_feedthrough` via `output::observe`).
+/// without the file name (src/interface/feedthrough.rs via `output::observe`).
 #[test]
 fn known_singular_mass_error_at_load_names_the_file() {
     let text = r#"{"units":"SI","nodes":[{"name":"body","components":["z"]}],"fmi":{"inputs":[{"type":"force","name":"push","node":"body","direction":"z"}]}}"#;

@@ -28,7 +28,10 @@ pub fn parse_model(text: &str, file: &str) -> std::result::Result<(Value, Model)
 }
 
 /// Typed model from a JSON value, with JSON-path errors.
-pub fn model_from_value(value: &Value, file: &str) -> std::result::Result<Model, ModelError> {
+pub(super) fn model_from_value(
+    value: &Value,
+    file: &str,
+) -> std::result::Result<Model, ModelError> {
     let value = &*crate::model::trains::expand(value, file)?;
     let model: Model = crate::elements::parse(value, file, "$")?;
     crate::model::validate::validate(&model, file)?;

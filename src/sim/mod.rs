@@ -6,14 +6,15 @@
 //! `advance_to`, and a state value that it can save and restore. This is the part
 //! Reference-FMUs' `model.h` plays, for every model at once.
 //!
-//! - [`load`]: parsing, assembling and checking a model file;
-//! - [`initial`]: the initial conditions and state files.
+//! - `load.rs`: parsing, assembling and checking a model file;
+//! - `initial.rs`: the initial conditions and state files.
 
-pub mod initial;
-pub mod load;
+mod initial;
+mod load;
 
 pub use initial::SavedState;
-pub use load::{model_from_value, parse_model};
+use load::model_from_value;
+pub use load::parse_model;
 
 use crate::error::{Error, IntegratorError, ModelError, Result};
 use crate::integrators::{driver::StepControl, Integrator, State, Stats};
@@ -204,9 +205,6 @@ impl Simulation {
     /// Data files the model references, relative to the model file's directory.
     pub fn data_files(&self) -> Vec<PathBuf> {
         crate::interface::data_files_of(&self.model)
-    }
-    pub fn is_initialized(&self) -> bool {
-        self.initialized
     }
     /// Current time.
     pub fn time(&self) -> f64 {
