@@ -19,6 +19,8 @@ pub mod banded;
 pub mod build;
 pub mod inputs;
 pub mod mass;
+pub mod stability;
+pub mod statics;
 
 pub use crate::dofs::DofMap;
 pub use inputs::InputValue;
