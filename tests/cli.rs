@@ -229,20 +229,9 @@ fn schema_describes_every_element_type() {
     assert!(o.status.success());
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let types = &v["x-element-types"]["types"];
-    for t in [
-        "mass",
-        "spring",
-        "damper",
-        "nonlinear_spring",
-        "nonlinear_damper",
-        "contact",
-        "bump_stop",
-        "tire_side_slip",
-        "rotor",
-        "beam",
-        "torsion_rod",
-        "span",
-    ] {
+    // The library's own list: a new element is checked without editing this test.
+    assert!(!guideway::elements::REGISTRY.is_empty());
+    for &(t, ..) in guideway::elements::REGISTRY {
         assert!(types.get(t).is_some(), "schema lacks {t}");
     }
 }

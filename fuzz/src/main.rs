@@ -5,9 +5,11 @@
 //! it to `target/fuzz-findings/`. Exit status: 0 when no panic and no other violation was seen,
 //! 1 otherwise (known panics included; `--allow-known` tolerates those), 2 on bad arguments,
 //! 3 when a case hangs (the watchdog prints the input). Use `scripts/fuzz-model`.
+//!
+//! The repository (its `examples/` are the seeds, its `target/fuzz-findings/` takes the
+//! findings) is `--repo DIR`, else the current directory: nothing of the build machine is baked in.
 
-mod harness;
-
+use guideway_fuzz as harness;
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -18,7 +20,7 @@ fn main() {
 fn real_main() -> i32 {
     let mut pos = Vec::new();
     let mut allow_known = false;
-    let mut repo = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut repo = PathBuf::from(".");
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -48,6 +50,12 @@ fn real_main() -> i32 {
         Some(Ok(s)) => s,
         Some(Err(_)) => return usage("SEED must be a whole number"),
     };
+    if !repo.join("examples").is_dir() {
+        return usage(&format!(
+            "{} has no examples/ (run it in the repository or give --repo DIR)",
+            repo.display()
+        ));
+    }
     let (seeds, invalid) = harness::load_seeds(&repo);
     println!(
         "fuzz_model: {} seed models from {} ({} of them invalid as given: {:?})",
@@ -56,17 +64,7 @@ fn real_main() -> i32 {
         invalid.len(),
         invalid
     );
-    let findings_dir = repo.join("target").join("fuzz-findings");
-    let _ = std::fs::create_dir_all(&findings_dir);
-    // Findings of an earlier run would be mistaken for this one's.
-    if let Ok(rd) = std::fs::read_dir(&findings_dir) {
-        for e in rd.flatten() {
-            let name = e.file_name().to_string_lossy().into_owned();
-            if name.starts_with("finding-") || name == "hang.json" {
-                let _ = std::fs::remove_file(e.path());
-            }
-        }
-    }
+    let findings_dir = fresh_findings_dir(&repo);
     let hb = harness::Heartbeat::default();
     harness::watchdog(
         &hb,
@@ -132,6 +130,22 @@ fn real_main() -> i32 {
         rep.panics + rep.other_violations
     };
     i32::from(bad > 0)
+}
+
+/// `REPO/target/fuzz-findings/`, created, without the findings of an earlier run (they would be
+/// mistaken for this one's).
+fn fresh_findings_dir(repo: &std::path::Path) -> PathBuf {
+    let findings_dir = repo.join("target").join("fuzz-findings");
+    let _ = std::fs::create_dir_all(&findings_dir);
+    if let Ok(rd) = std::fs::read_dir(&findings_dir) {
+        for e in rd.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with("finding-") || name == "hang.json" {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+    findings_dir
 }
 
 /// Check one file as the harness does (integrator included) and print the outcome.

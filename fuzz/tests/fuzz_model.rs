@@ -1,7 +1,7 @@
 //! Model-file fuzzing (issue 5): arbitrary and mutated model files never panic, and every
 //! refusal names the file and the place.
 //!
-//! - `short_fuzz_pass`: a few thousand cases of the mutation harness (src/bin/fuzz_model/), fixed
+//! - `short_fuzz_pass`: a few thousand cases of the mutation harness (fuzz/src/lib.rs), fixed
 //!   seed, in release well under a minute. Long runs: `scripts/fuzz-model [N] [SEED]`.
 //! - proptest: arbitrary strings and arbitrary JSON values straight into the loader.
 //! - `known_*`: minimal reproducers of the violations the harness found, ignored until fixed.
@@ -12,18 +12,17 @@
 //! ask for: plots inside the output folder and not on the program's own files, unique channel
 //! names, a modelDescription.xml that parses with its text intact, a bounded run.
 
-#[allow(dead_code)]
-#[path = "../src/bin/fuzz_model/harness.rs"]
-mod harness;
-
 use guideway::Simulation;
+use guideway_fuzz as harness;
 use proptest::prelude::*;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+/// The repository: the parent of this member's manifest (`fuzz/`).
 fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    let fuzz = Path::new(env!("CARGO_MANIFEST_DIR"));
+    fuzz.parent().unwrap_or(fuzz).to_path_buf()
 }
 
 /// Short deterministic pass: 8000 cases in release (about 2 s on one core; `cargo test --release

@@ -1,8 +1,9 @@
 //! Model-file fuzzing (issue 5): arbitrary inputs and structure-aware mutations of valid seed
 //! models go through `Simulation::from_json_str` under `catch_unwind`; the property is "never
 //! panic, and every error names the file and the place". Stable Rust only: our own PRNG and
-//! mutators, no cargo-fuzz. Shared by `src/bin/fuzz_model` (long runs) and `tests/fuzz_model.rs`
-//! (the short CI pass and the reproducers).
+//! mutators, no cargo-fuzz. Shared by the `fuzz_model` binary (long runs, `scripts/fuzz-model`) and
+//! `fuzz/tests/fuzz_model.rs` (the short CI pass and the reproducers). A workspace member that is
+//! not published: test apparatus, not part of the product.
 
 use guideway::{Error, Simulation};
 use serde_json::{json, Map, Number, Value};
@@ -747,7 +748,8 @@ const EXTREME: &[&str] = &[
     "1e9",
 ];
 
-/// Strings that names and references are checked against.
+/// Strings that names and references are checked against; [`string`] adds every element type of
+/// the library's registry.
 const STRINGS: &[&str] = &[
     "",
     "no_such_name",
@@ -793,10 +795,6 @@ const STRINGS: &[&str] = &[
     "file",
     "SI",
     "lbf-in-s",
-    "mass",
-    "spring",
-    "damper",
-    "span",
     "sine",
     "step",
     "ramp",
@@ -815,14 +813,6 @@ const STRINGS: &[&str] = &[
     "actuator",
     "displacement",
     "roughness",
-    "nonlinear_spring",
-    "nonlinear_damper",
-    "contact",
-    "bump_stop",
-    "tire_side_slip",
-    "rotor",
-    "beam",
-    "torsion_rod",
     "trapezoid",
     "abm",
     "newmark",
@@ -832,6 +822,17 @@ const STRINGS: &[&str] = &[
     "psd",
     "iso8608",
 ];
+
+/// One of [`STRINGS`] or an element type from `guideway::elements::REGISTRY` (so that a new
+/// element is fuzzed without editing this file), uniformly.
+fn string(rng: &mut Rng) -> &'static str {
+    let registry = guideway::elements::REGISTRY;
+    let k = rng.below(STRINGS.len() + registry.len());
+    match STRINGS.get(k) {
+        Some(s) => s,
+        None => registry[k - STRINGS.len()].0,
+    }
+}
 
 /// Integrator settings to switch a seed to, valid and not (every method meets every model).
 fn integrator(rng: &mut Rng) -> Value {
@@ -851,7 +852,7 @@ fn integrator(rng: &mut Rng) -> Value {
         10 => {
             json!({"method": "dormand_prince", "rtol": x, "atol": 1e-9, "h_min": number(rng.pick::<&str>(EXTREME))})
         }
-        _ => json!({"method": rng.pick(STRINGS).to_string()}),
+        _ => json!({"method": string(rng).to_string()}),
     }
 }
 
@@ -930,7 +931,7 @@ pub fn arbitrary_value(rng: &mut Rng, depth: usize) -> Value {
         3 => Number::from_f64((rng.next_u64() as i64 as f64) / 1e6)
             .map(Value::Number)
             .unwrap_or(Value::Null),
-        4 => Value::String(rng.pick(STRINGS).to_string()),
+        4 => Value::String(string(rng).to_string()),
         5 => Value::Array(
             (0..rng.below(5))
                 .map(|_| arbitrary_value(rng, depth - 1))
@@ -957,7 +958,7 @@ pub fn arbitrary_value(rng: &mut Rng, depth: usize) -> Value {
                 let key = if rng.chance(0.7) {
                     rng.pick(&keys).to_string()
                 } else {
-                    rng.pick(STRINGS).to_string()
+                    string(rng).to_string()
                 };
                 m.insert(key, arbitrary_value(rng, depth - 1));
             }
@@ -998,19 +999,7 @@ fn mutate_tree(rng: &mut Rng, v: &mut Value, donor: &Value, names: &[String]) ->
         return "none";
     };
     match op {
-        0..=3 => {
-            // A number to an extreme (or any scalar, if the slot is not a number).
-            if slot.is_number() || rng.chance(0.3) {
-                *slot = number(rng.pick::<&str>(EXTREME));
-                "number extreme"
-            } else if let Some(n) = find_number(rng, slot) {
-                *n = number(rng.pick::<&str>(EXTREME));
-                "nested number extreme"
-            } else {
-                *slot = number(rng.pick::<&str>(EXTREME));
-                "to number"
-            }
-        }
+        0..=3 => to_extreme(rng, slot),
         4 => {
             if let Some(x) = slot.as_f64() {
                 let f = [-1.0, 10.0, 0.1, 1e6, 1e-6, -1e-3][rng.below(6)];
@@ -1025,52 +1014,12 @@ fn mutate_tree(rng: &mut Rng, v: &mut Value, donor: &Value, names: &[String]) ->
             *slot = Value::String(if rng.chance(0.5) && !names.is_empty() {
                 rng.pick(names).clone()
             } else {
-                rng.pick(STRINGS).to_string()
+                string(rng).to_string()
             });
             "string name"
         }
-        7 => {
-            // Delete a key or an item.
-            if let Some((last, parent)) = path.split_last() {
-                if let Some(p) = at_mut(v, parent) {
-                    match (p, last) {
-                        (Value::Object(m), Step::Key(k)) => {
-                            m.remove(k);
-                        }
-                        (Value::Array(a), Step::Idx(i)) => {
-                            a.remove(*i);
-                        }
-                        _ => {}
-                    }
-                }
-            }
-            "delete"
-        }
-        8 => {
-            // Duplicate an array item (duplicate names, double constraints), or swap two.
-            if let Value::Array(a) = slot {
-                if !a.is_empty() {
-                    let i = rng.below(a.len());
-                    if rng.chance(0.5) {
-                        let item = a[i].clone();
-                        let j = rng.below(a.len() + 1);
-                        a.insert(j, item);
-                    } else {
-                        let j = rng.below(a.len());
-                        a.swap(i, j);
-                    }
-                }
-            } else if let Some((_, parent)) = path.split_last() {
-                if let Some(Value::Array(a)) = at_mut(v, parent) {
-                    if !a.is_empty() {
-                        let i = rng.below(a.len());
-                        let item = a[i].clone();
-                        a.push(item);
-                    }
-                }
-            }
-            "duplicate or swap"
-        }
+        7 => delete_at(v, &path),
+        8 => duplicate_or_swap(rng, v, &path),
         9 => {
             // Change the type.
             *slot = match rng.below(6) {
@@ -1092,24 +1041,7 @@ fn mutate_tree(rng: &mut Rng, v: &mut Value, donor: &Value, names: &[String]) ->
             }
             "empty"
         }
-        11 => {
-            // Deep nesting: below and above serde_json's recursion limit of 128.
-            let depth = if rng.chance(0.5) {
-                rng.below(20) + 1
-            } else {
-                rng.below(300) + 1
-            };
-            let mut inner = slot.clone();
-            for _ in 0..depth {
-                inner = if rng.chance(0.5) {
-                    Value::Array(vec![inner])
-                } else {
-                    json!({"a": inner})
-                };
-            }
-            *slot = inner;
-            "deep nesting"
-        }
+        11 => nest_deep(rng, slot),
         12 => {
             // An unknown key, or a known key in the wrong place.
             if let Value::Object(m) = slot {
@@ -1134,21 +1066,101 @@ fn mutate_tree(rng: &mut Rng, v: &mut Value, donor: &Value, names: &[String]) ->
             *slot = arbitrary_value(rng, 3);
             "arbitrary subtree"
         }
-        _ => {
-            // Swap two siblings' values in an object (e.g. a <-> b ends, k <-> c).
-            if let Value::Object(m) = slot {
-                let keys: Vec<String> = m.keys().cloned().collect();
-                if keys.len() >= 2 {
-                    let (a, b) = (rng.pick(&keys).clone(), rng.pick(&keys).clone());
-                    let va = m.get(&a).cloned().unwrap_or(Value::Null);
-                    let vb = m.get(&b).cloned().unwrap_or(Value::Null);
-                    m.insert(a, vb);
-                    m.insert(b, va);
+        _ => swap_keys(rng, slot),
+    }
+}
+
+/// [`mutate_tree`]: a number to an extreme (or any scalar, if the slot is not a number).
+fn to_extreme(rng: &mut Rng, slot: &mut Value) -> &'static str {
+    if slot.is_number() || rng.chance(0.3) {
+        *slot = number(rng.pick::<&str>(EXTREME));
+        "number extreme"
+    } else if let Some(n) = find_number(rng, slot) {
+        *n = number(rng.pick::<&str>(EXTREME));
+        "nested number extreme"
+    } else {
+        *slot = number(rng.pick::<&str>(EXTREME));
+        "to number"
+    }
+}
+
+/// [`mutate_tree`]: delete the key or item at `path`.
+fn delete_at(v: &mut Value, path: &[Step]) -> &'static str {
+    if let Some((last, parent)) = path.split_last() {
+        if let Some(p) = at_mut(v, parent) {
+            match (p, last) {
+                (Value::Object(m), Step::Key(k)) => {
+                    m.remove(k);
                 }
+                (Value::Array(a), Step::Idx(i)) => {
+                    a.remove(*i);
+                }
+                _ => {}
             }
-            "swap keys"
         }
     }
+    "delete"
+}
+
+/// [`mutate_tree`]: duplicate an array item (duplicate names, double constraints), or swap two;
+/// when `path` is not an array, duplicate an item of its parent array.
+fn duplicate_or_swap(rng: &mut Rng, v: &mut Value, path: &[Step]) -> &'static str {
+    if let Some(Value::Array(a)) = at_mut(v, path) {
+        if !a.is_empty() {
+            let i = rng.below(a.len());
+            if rng.chance(0.5) {
+                let item = a[i].clone();
+                let j = rng.below(a.len() + 1);
+                a.insert(j, item);
+            } else {
+                let j = rng.below(a.len());
+                a.swap(i, j);
+            }
+        }
+    } else if let Some((_, parent)) = path.split_last() {
+        if let Some(Value::Array(a)) = at_mut(v, parent) {
+            if !a.is_empty() {
+                let i = rng.below(a.len());
+                let item = a[i].clone();
+                a.push(item);
+            }
+        }
+    }
+    "duplicate or swap"
+}
+
+/// [`mutate_tree`]: deep nesting, below and above serde_json's recursion limit of 128.
+fn nest_deep(rng: &mut Rng, slot: &mut Value) -> &'static str {
+    let depth = if rng.chance(0.5) {
+        rng.below(20) + 1
+    } else {
+        rng.below(300) + 1
+    };
+    let mut inner = slot.clone();
+    for _ in 0..depth {
+        inner = if rng.chance(0.5) {
+            Value::Array(vec![inner])
+        } else {
+            json!({"a": inner})
+        };
+    }
+    *slot = inner;
+    "deep nesting"
+}
+
+/// [`mutate_tree`]: swap two siblings' values in an object (e.g. a <-> b ends, k <-> c).
+fn swap_keys(rng: &mut Rng, slot: &mut Value) -> &'static str {
+    if let Value::Object(m) = slot {
+        let keys: Vec<String> = m.keys().cloned().collect();
+        if keys.len() >= 2 {
+            let (a, b) = (rng.pick(&keys).clone(), rng.pick(&keys).clone());
+            let va = m.get(&a).cloned().unwrap_or(Value::Null);
+            let vb = m.get(&b).cloned().unwrap_or(Value::Null);
+            m.insert(a, vb);
+            m.insert(b, va);
+        }
+    }
+    "swap keys"
 }
 
 fn find_number<'a>(rng: &mut Rng, v: &'a mut Value) -> Option<&'a mut Value> {
@@ -1794,227 +1806,239 @@ pub fn chain(n: usize, initial: &str) -> Value {
 pub fn attack(rng: &mut Rng, v: &mut Value) -> (&'static str, String) {
     let class = rng.below(CLASSES.len());
     match class {
-        0 => {
-            let f: Value = match rng.below(10) {
-                0 => Value::String("x".repeat(300) + ".svg"),
-                1 => Value::String(format!("{}.svg", "a".repeat(251))),
-                2 => Value::Null,
-                _ => Value::String(rng.pick(PLOT_FILES).to_string()),
-            };
-            let ch = v
-                .pointer("/outputs/channels/0")
-                .and_then(Value::as_str)
-                .filter(|c| *c != "all")
-                .unwrap_or("time")
-                .to_string();
-            let title = if rng.chance(0.3) {
-                "../../etc/x".to_string()
-            } else {
-                "p".to_string()
-            };
-            let outputs = obj(v, "outputs");
-            let plots = outputs.entry("plots").or_insert_with(|| json!([]));
-            if !plots.is_array() {
-                *plots = json!([]);
+        0 => attack_output_path(rng, v),
+        1 => attack_giant_size(rng, v),
+        2 => attack_name_collision(rng, v),
+        _ => attack_hostile_chars(rng, v),
+    }
+}
+
+/// [`attack`], output path: a plot file outside the folder, on its own files, too long, or absent.
+fn attack_output_path(rng: &mut Rng, v: &mut Value) -> (&'static str, String) {
+    let f: Value = match rng.below(10) {
+        0 => Value::String("x".repeat(300) + ".svg"),
+        1 => Value::String(format!("{}.svg", "a".repeat(251))),
+        2 => Value::Null,
+        _ => Value::String(rng.pick(PLOT_FILES).to_string()),
+    };
+    let ch = v
+        .pointer("/outputs/channels/0")
+        .and_then(Value::as_str)
+        .filter(|c| *c != "all")
+        .unwrap_or("time")
+        .to_string();
+    let title = if rng.chance(0.3) {
+        "../../etc/x".to_string()
+    } else {
+        "p".to_string()
+    };
+    let outputs = obj(v, "outputs");
+    let plots = outputs.entry("plots").or_insert_with(|| json!([]));
+    if !plots.is_array() {
+        *plots = json!([]);
+    }
+    let plots = plots.as_array_mut().expect("array");
+    let mut p = json!({"title": title, "channels": [ch]});
+    if !f.is_null() {
+        p["file"] = f.clone();
+    }
+    if plots.is_empty() || rng.chance(0.4) {
+        plots.push(p);
+    } else {
+        let i = rng.below(plots.len());
+        if f.is_null() {
+            if let Some(o) = plots[i].as_object_mut() {
+                o.remove("file");
             }
-            let plots = plots.as_array_mut().expect("array");
-            let mut p = json!({"title": title, "channels": [ch]});
-            if !f.is_null() {
-                p["file"] = f.clone();
-            }
-            if plots.is_empty() || rng.chance(0.4) {
-                plots.push(p);
-            } else {
-                let i = rng.below(plots.len());
-                if f.is_null() {
-                    if let Some(o) = plots[i].as_object_mut() {
-                        o.remove("file");
-                    }
-                } else {
-                    plots[i]["file"] = f.clone();
-                }
-            }
-            ("output path", format!("plot file {f}"))
-        }
-        1 => {
-            // The 20,000-node chains take about a second each to build and load: rare in a run
-            // (about 70 in 10^6 cases); `giant_chains_load_or_are_refused_quickly` always has them.
-            let mut k = rng.below(9);
-            if (6..=7).contains(&k) && !rng.chance(0.01) {
-                k = 8;
-            }
-            let what = match k {
-                0 => {
-                    obj(v, "options").insert("end_time".into(), json!(1e300));
-                    "end_time 1e300"
-                }
-                1 => {
-                    obj(v, "options").insert("step".into(), json!(1e-300));
-                    "step 1e-300"
-                }
-                2 => {
-                    obj(v, "outputs").insert("interval".into(), json!(5e-324));
-                    "interval 5e-324"
-                }
-                3 => {
-                    obj(v, "options").insert("speed".into(), json!(1e-9));
-                    if v.get("trains").is_none() {
-                        if let Some(g) = names_of(v, "guideways").first() {
-                            v["trains"] = json!([{"name": "t", "guideway": g, "x0": 0.0, "train": {"type": "hslm", "id": 1}}]);
-                        }
-                    }
-                    "speed 1e-9"
-                }
-                4 => {
-                    let g = names_of(v, "guideways").first().cloned();
-                    let trains = arr(v, "trains");
-                    match (trains.first_mut(), g) {
-                        (Some(t), _) => t["until_clear"] = json!(1e300),
-                        (None, Some(g)) => trains.push(json!({"name": "t", "guideway": g, "x0": 0.0, "train": {"type": "hslm", "id": 1}, "until_clear": 1e300})),
-                        _ => {}
-                    }
-                    "until_clear 1e300"
-                }
-                5 => {
-                    let nodes = arr(v, "nodes");
-                    match nodes.iter_mut().find(|n| n.get("modes").is_some()) {
-                        Some(n) => n["modes"] = json!(100_000),
-                        None => nodes.push(json!({"name": "big", "modes": 100_000})),
-                    }
-                    "node with 10^5 modes"
-                }
-                6 => {
-                    *v = chain(20_000, "static");
-                    "20,000-node chain, static"
-                }
-                7 => {
-                    *v = chain(20_000, "newmark");
-                    "20,000-node chain, newmark"
-                }
-                _ => {
-                    obj(v, "options").insert("step".into(), json!(1e-12));
-                    obj(v, "options").insert("end_time".into(), json!(1e4));
-                    "1e16 steps"
-                }
-            };
-            ("giant size", what.to_string())
-        }
-        2 => {
-            let nodes = names_of(v, "nodes");
-            let elems: Vec<(String, String)> = v
-                .get("elements")
-                .and_then(Value::as_array)
-                .map(|a| {
-                    a.iter()
-                        .filter_map(|e| {
-                            Some((
-                                e.get("name")?.as_str()?.to_string(),
-                                e.get("type")?.as_str()?.to_string(),
-                            ))
-                        })
-                        .collect()
-                })
-                .unwrap_or_default();
-            let what = match rng.below(5) {
-                0 if !elems.is_empty() => {
-                    // A node named like an element, with a component like its channel suffix.
-                    let (name, _) = rng.pick(&elems).clone();
-                    let comp = *rng.pick(&["force", "z", "deflection", "g1"]);
-                    arr(v, "nodes").push(json!({"name": name, "components": [comp]}));
-                    format!("node {name} beside element {name}, component {comp}")
-                }
-                1 if !nodes.is_empty() => {
-                    let n = rng.pick(&nodes).clone();
-                    let g = names_of(v, "guideways")
-                        .first()
-                        .cloned()
-                        .unwrap_or("line".into());
-                    let outputs = obj(v, "outputs");
-                    let p = outputs.entry("probes").or_insert_with(|| json!([]));
-                    if let Some(p) = p.as_array_mut() {
-                        p.push(json!({"name": n, "guideway": g, "x": 1.0}));
-                    }
-                    format!("probe named like node {n}")
-                }
-                2 if !nodes.is_empty() => {
-                    let n = rng.pick(&nodes).clone();
-                    let outputs = obj(v, "outputs");
-                    let c = outputs.entry("comfort").or_insert_with(|| json!([]));
-                    if let Some(c) = c.as_array_mut() {
-                        c.push(json!({"name": n, "channel": format!("{n}.z.acc")}));
-                    }
-                    format!("meter named like node {n}")
-                }
-                3 if elems.len() >= 2 => {
-                    let (a, _) = elems[0].clone();
-                    let i = 1 + rng.below(elems.len() - 1);
-                    let els = arr(v, "elements");
-                    if let Some(e) = els.iter_mut().filter(|e| e.get("name").is_some()).nth(i) {
-                        e["name"] = json!(a);
-                    }
-                    format!("duplicate element name {a}")
-                }
-                _ => {
-                    // A name used by two kinds of thing (node / element / probe / meter / fmi).
-                    let all: Vec<String> = nodes
-                        .iter()
-                        .cloned()
-                        .chain(elems.iter().map(|e| e.0.clone()))
-                        .collect();
-                    let n = if all.is_empty() {
-                        "n".to_string()
-                    } else {
-                        rng.pick(&all).clone()
-                    };
-                    let fmi = obj(v, "fmi");
-                    let i = fmi.entry("inputs").or_insert_with(|| json!([]));
-                    if let Some(i) = i.as_array_mut() {
-                        i.push(json!({"type": "displacement", "name": n, "dof": format!("{n}.z")}));
-                    }
-                    format!("fmi input named {n}")
-                }
-            };
-            ("name collision", what)
-        }
-        _ => {
-            let s = hostile_string(rng);
-            // Titles and descriptions (free text) most often: those can load and reach the XML.
-            let mut targets: Vec<Vec<Step>> = vec![vec![Step::Key("title".into())]];
-            let mut paths = Vec::new();
-            all_paths(v, &mut Vec::new(), &mut paths);
-            let (free, names): (Vec<_>, Vec<_>) = paths
-                .into_iter()
-                .filter(|p| {
-                    matches!(p.last(), Some(Step::Key(k)) if k == "name" || k == "title" || k == "description")
-                })
-                .partition(|p| !matches!(p.last(), Some(Step::Key(k)) if k == "name"));
-            targets.extend(free);
-            let p = if rng.chance(0.6) || names.is_empty() {
-                rng.pick(&targets).clone()
-            } else {
-                rng.pick(&names).clone()
-            };
-            let what = format!("{p:?} = {s:?}");
-            if p.len() == 1 {
-                if let Some(m) = v.as_object_mut() {
-                    m.insert("title".into(), Value::String(s));
-                }
-            } else if let Some(slot) = at_mut(v, &p) {
-                *slot = Value::String(s);
-            }
-            // A description where the fmi section allows one, so the XML sees free text too.
-            if rng.chance(0.3) {
-                let d = hostile_string(rng);
-                if let Some(ps) = v
-                    .pointer_mut("/fmi/parameters")
-                    .and_then(Value::as_array_mut)
-                {
-                    if let Some(p) = ps.first_mut() {
-                        p["description"] = Value::String(d);
-                    }
-                }
-            }
-            ("hostile chars", what)
+        } else {
+            plots[i]["file"] = f.clone();
         }
     }
+    ("output path", format!("plot file {f}"))
+}
+
+/// [`attack`], giant size: huge run lengths, tiny steps and intervals, many modes, giant chains.
+fn attack_giant_size(rng: &mut Rng, v: &mut Value) -> (&'static str, String) {
+    // The 20,000-node chains take about a second each to build and load: rare in a run
+    // (about 70 in 10^6 cases); `giant_chains_load_or_are_refused_quickly` always has them.
+    let mut k = rng.below(9);
+    if (6..=7).contains(&k) && !rng.chance(0.01) {
+        k = 8;
+    }
+    let what = match k {
+        0 => {
+            obj(v, "options").insert("end_time".into(), json!(1e300));
+            "end_time 1e300"
+        }
+        1 => {
+            obj(v, "options").insert("step".into(), json!(1e-300));
+            "step 1e-300"
+        }
+        2 => {
+            obj(v, "outputs").insert("interval".into(), json!(5e-324));
+            "interval 5e-324"
+        }
+        3 => {
+            obj(v, "options").insert("speed".into(), json!(1e-9));
+            if v.get("trains").is_none() {
+                if let Some(g) = names_of(v, "guideways").first() {
+                    v["trains"] = json!([{"name": "t", "guideway": g, "x0": 0.0, "train": {"type": "hslm", "id": 1}}]);
+                }
+            }
+            "speed 1e-9"
+        }
+        4 => {
+            let g = names_of(v, "guideways").first().cloned();
+            let trains = arr(v, "trains");
+            match (trains.first_mut(), g) {
+                (Some(t), _) => t["until_clear"] = json!(1e300),
+                (None, Some(g)) => trains.push(json!({"name": "t", "guideway": g, "x0": 0.0, "train": {"type": "hslm", "id": 1}, "until_clear": 1e300})),
+                _ => {}
+            }
+            "until_clear 1e300"
+        }
+        5 => {
+            let nodes = arr(v, "nodes");
+            match nodes.iter_mut().find(|n| n.get("modes").is_some()) {
+                Some(n) => n["modes"] = json!(100_000),
+                None => nodes.push(json!({"name": "big", "modes": 100_000})),
+            }
+            "node with 10^5 modes"
+        }
+        6 => {
+            *v = chain(20_000, "static");
+            "20,000-node chain, static"
+        }
+        7 => {
+            *v = chain(20_000, "newmark");
+            "20,000-node chain, newmark"
+        }
+        _ => {
+            obj(v, "options").insert("step".into(), json!(1e-12));
+            obj(v, "options").insert("end_time".into(), json!(1e4));
+            "1e16 steps"
+        }
+    };
+    ("giant size", what.to_string())
+}
+
+/// [`attack`], name collision: one name for two things (nodes, elements, probes, meters, fmi inputs).
+fn attack_name_collision(rng: &mut Rng, v: &mut Value) -> (&'static str, String) {
+    let nodes = names_of(v, "nodes");
+    let elems: Vec<(String, String)> = v
+        .get("elements")
+        .and_then(Value::as_array)
+        .map(|a| {
+            a.iter()
+                .filter_map(|e| {
+                    Some((
+                        e.get("name")?.as_str()?.to_string(),
+                        e.get("type")?.as_str()?.to_string(),
+                    ))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let what = match rng.below(5) {
+        0 if !elems.is_empty() => {
+            // A node named like an element, with a component like its channel suffix.
+            let (name, _) = rng.pick(&elems).clone();
+            let comp = *rng.pick(&["force", "z", "deflection", "g1"]);
+            arr(v, "nodes").push(json!({"name": name, "components": [comp]}));
+            format!("node {name} beside element {name}, component {comp}")
+        }
+        1 if !nodes.is_empty() => {
+            let n = rng.pick(&nodes).clone();
+            let g = names_of(v, "guideways")
+                .first()
+                .cloned()
+                .unwrap_or("line".into());
+            let outputs = obj(v, "outputs");
+            let p = outputs.entry("probes").or_insert_with(|| json!([]));
+            if let Some(p) = p.as_array_mut() {
+                p.push(json!({"name": n, "guideway": g, "x": 1.0}));
+            }
+            format!("probe named like node {n}")
+        }
+        2 if !nodes.is_empty() => {
+            let n = rng.pick(&nodes).clone();
+            let outputs = obj(v, "outputs");
+            let c = outputs.entry("comfort").or_insert_with(|| json!([]));
+            if let Some(c) = c.as_array_mut() {
+                c.push(json!({"name": n, "channel": format!("{n}.z.acc")}));
+            }
+            format!("meter named like node {n}")
+        }
+        3 if elems.len() >= 2 => {
+            let (a, _) = elems[0].clone();
+            let i = 1 + rng.below(elems.len() - 1);
+            let els = arr(v, "elements");
+            if let Some(e) = els.iter_mut().filter(|e| e.get("name").is_some()).nth(i) {
+                e["name"] = json!(a);
+            }
+            format!("duplicate element name {a}")
+        }
+        _ => {
+            // A name used by two kinds of thing (node / element / probe / meter / fmi).
+            let all: Vec<String> = nodes
+                .iter()
+                .cloned()
+                .chain(elems.iter().map(|e| e.0.clone()))
+                .collect();
+            let n = if all.is_empty() {
+                "n".to_string()
+            } else {
+                rng.pick(&all).clone()
+            };
+            let fmi = obj(v, "fmi");
+            let i = fmi.entry("inputs").or_insert_with(|| json!([]));
+            if let Some(i) = i.as_array_mut() {
+                i.push(json!({"type": "displacement", "name": n, "dof": format!("{n}.z")}));
+            }
+            format!("fmi input named {n}")
+        }
+    };
+    ("name collision", what)
+}
+
+/// [`attack`], hostile chars: XML-forbidden and awkward characters in free text and names.
+fn attack_hostile_chars(rng: &mut Rng, v: &mut Value) -> (&'static str, String) {
+    let s = hostile_string(rng);
+    // Titles and descriptions (free text) most often: those can load and reach the XML.
+    let mut targets: Vec<Vec<Step>> = vec![vec![Step::Key("title".into())]];
+    let mut paths = Vec::new();
+    all_paths(v, &mut Vec::new(), &mut paths);
+    let (free, names): (Vec<_>, Vec<_>) = paths
+        .into_iter()
+        .filter(|p| {
+            matches!(p.last(), Some(Step::Key(k)) if k == "name" || k == "title" || k == "description")
+        })
+        .partition(|p| !matches!(p.last(), Some(Step::Key(k)) if k == "name"));
+    targets.extend(free);
+    let p = if rng.chance(0.6) || names.is_empty() {
+        rng.pick(&targets).clone()
+    } else {
+        rng.pick(&names).clone()
+    };
+    let what = format!("{p:?} = {s:?}");
+    if p.len() == 1 {
+        if let Some(m) = v.as_object_mut() {
+            m.insert("title".into(), Value::String(s));
+        }
+    } else if let Some(slot) = at_mut(v, &p) {
+        *slot = Value::String(s);
+    }
+    // A description where the fmi section allows one, so the XML sees free text too.
+    if rng.chance(0.3) {
+        let d = hostile_string(rng);
+        if let Some(ps) = v
+            .pointer_mut("/fmi/parameters")
+            .and_then(Value::as_array_mut)
+        {
+            if let Some(p) = ps.first_mut() {
+                p["description"] = Value::String(d);
+            }
+        }
+    }
+    ("hostile chars", what)
 }
