@@ -12,9 +12,10 @@
 //!   (or `scripts/fuzz-fmi [N] [SEED]`).
 //! - [`threads_match_serial_runs_bit_for_bit`]: 8 threads stepping their own instances of two
 //!   FMUs at once agree bit for bit with serial runs.
-//! - [`panic_is_caught_at_the_boundary`]: a panic provoked inside an instance (test hook
-//!   `GUIDEWAY_FMI_TEST_PANIC`, in a child process) is answered with fmi2Error and logged; the
-//!   process and the other instances live on.
+//! - A panic provoked inside an instance is answered with fmi2Error and logged while the other
+//!   instances live on: `fmi2::exports::tests::panic_is_caught_at_the_boundary` (a unit test,
+//!   since the hook that provokes it is not in the shipped library:
+//!   [`shipped_library_has_no_test_hooks`]).
 //! - [`valgrind_cycles`]: the instantiate ... free cycle `scripts/valgrind` runs under memcheck.
 //! - [`divergence_is_reported_and_never_hands_out_nan`]: an unstable step through the FMU and
 //!   natively.
@@ -1883,97 +1884,25 @@ fn threads_match_serial_runs_bit_for_bit() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Panics.
+// Test hooks.
 
-const PANIC_MARK: &str = "panic child: survived";
-
-/// Run [`panic_child`] in a child process with the hook set, and check it lived on.
+/// The runtime library that `guideway export` packs carries no test hook: the panic hook once
+/// read `GUIDEWAY_FMI_TEST_PANIC` on every fmi2Instantiate; it now exists in the crate's unit
+/// tests only (`fmi2::exports::tests::panic_is_caught_at_the_boundary`).
 #[test]
-fn panic_is_caught_at_the_boundary() {
-    let exe = std::env::current_exe().unwrap();
-    // The FMUs are exported here so that the child only unzips them.
-    let (a, b) = (fmu_a(), fmu_b());
-    let out = std::process::Command::new(exe)
-        .args([
-            "panic_child",
-            "--exact",
-            "--ignored",
-            "--nocapture",
-            "--test-threads=1",
-        ])
-        .env(guideway::fmi2::exports::PANIC_HOOK_VAR, "victim/fmi2DoStep")
-        .env("FMI_FUZZ_FMU_A", a)
-        .env("FMI_FUZZ_FMU_B", b)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "child failed:\n{stdout}\n{stderr}");
-    assert!(
-        stdout.contains(PANIC_MARK) || stderr.contains(PANIC_MARK),
-        "{stdout}\n{stderr}"
-    );
-    // The panic really happened (Rust's panic hook reports it on stderr).
-    assert!(stderr.contains("test hook"), "{stderr}");
-}
-
-/// The child of [`panic_is_caught_at_the_boundary`]; fails when run without the hook.
-#[test]
-#[ignore]
-fn panic_child() {
-    assert_eq!(
-        std::env::var(guideway::fmi2::exports::PANIC_HOOK_VAR).as_deref(),
-        Ok("victim/fmi2DoStep"),
-        "run by panic_is_caught_at_the_boundary"
-    );
-    let a = Fmu::open(fmu_a(), &root().join(EX_A));
-    let b = Fmu::open(fmu_b(), &root().join(EX_B));
-    let steps = 30;
-    let ref_a = trajectory(&a, steps);
-    let ref_b = trajectory(&b, steps);
-    let sinks = [Sink::keeping(), Sink::default(), Sink::default()];
-    let victim = a.instantiate("victim", &sinks[0], false);
-    let bystander = a.instantiate("bystander", &sinks[1], false);
-    let other = b.instantiate("other", &sinks[2], false);
-    for (f, c) in [(&a, victim), (&a, bystander), (&b, other)] {
-        assert!(!c.is_null());
-        f.start(c);
-    }
-    // SAFETY: live instances, each used by this thread only.
-    unsafe {
-        assert_eq!(
-            (a.api.DoStep)(victim, 0.0, H, 0),
-            ERROR,
-            "a panic is answered with fmi2Error"
-        );
-        let text = sinks[0].text.lock().unwrap().clone();
+fn shipped_library_has_no_test_hooks() {
+    let lib = std::fs::read(runtime()).unwrap();
+    for needle in [&b"GUIDEWAY_FMI_TEST_PANIC"[..], b"test hook"] {
         assert!(
-            text.iter()
-                .any(|(s, m)| *s == ERROR && m.contains("fmi2DoStep") && m.contains("panic")),
-            "the panic is logged with the function: {text:?}"
+            !lib.windows(needle.len()).any(|w| w == needle),
+            "{} contains {:?}",
+            runtime().display(),
+            String::from_utf8_lossy(needle)
         );
-        // The instance is in the Error state: a getter is allowed, a step refused.
-        let mut t = NAN;
-        let vr = a.outputs[0];
-        assert_eq!((a.api.GetReal)(victim, &vr, 1, &mut t), OK);
-        assert!(t.is_finite());
-        assert_eq!((a.api.DoStep)(victim, 0.0, H, 0), ERROR);
-        // Reset recovers it; the hook makes every fmi2DoStep of it panic.
-        assert_eq!((a.api.Reset)(victim), OK);
-        a.start(victim);
-        assert_eq!((a.api.DoStep)(victim, 0.0, H, 0), ERROR);
-        for k in 0..steps {
-            let tk = k as f64 * H;
-            assert_eq!((a.api.DoStep)(bystander, tk, H, 0), OK);
-            assert_eq!((b.api.DoStep)(other, tk, H, 0), OK);
-            assert_eq!(a.outputs_bits(bystander), ref_a[k], "bystander, step {k}");
-            assert_eq!(b.outputs_bits(other), ref_b[k], "other FMU, step {k}");
-        }
-        (a.api.FreeInstance)(victim);
-        (a.api.FreeInstance)(bystander);
-        (b.api.FreeInstance)(other);
     }
-    println!("{PANIC_MARK}");
+    // The search itself finds what the library does hold.
+    let needle = b"fmi2DoStep";
+    assert!(lib.windows(needle.len()).any(|w| w == needle));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -32,8 +32,10 @@ struct Component<M: FmuModel> {
 /// The mutable part of a [`Component`].
 struct Live<M: FmuModel> {
     inst: Instance<M>,
-    /// Test hook: the function this instance panics in (see [`PANIC_HOOK_VAR`]).
-    panic_at: Option<String>,
+    /// Unit tests only (absent from the built library): the function this instance panics in,
+    /// set by [`ffi::panic_in`] to show that the boundary catches a panic.
+    #[cfg(test)]
+    panic_at: Option<&'static str>,
 }
 
 /// The environment's logger and what it is called with.
@@ -51,12 +53,6 @@ struct Env(fmi2ComponentEnvironment);
 unsafe impl Send for Env {}
 // SAFETY: as for Send: a shared reference only copies the pointer value.
 unsafe impl Sync for Env {}
-
-/// Test hook, read once at fmi2Instantiate: `<instance name>/<function>` (e.g.
-/// `victim/fmi2DoStep`) makes that one instance panic inside that function, to test that the
-/// boundary catches it. Unset in normal use; other instances are unaffected.
-#[doc(hidden)]
-pub const PANIC_HOOK_VAR: &str = "GUIDEWAY_FMI_TEST_PANIC";
 
 /// What an `fmi2FMUstate` names (through [`registry`]). The lock lets fmi2GetFMUstate
 /// overwrite a state in place.
@@ -296,12 +292,9 @@ pub(crate) mod ffi {
         };
         let live = &mut *live;
         let result = catch_unwind(AssertUnwindSafe(|| {
-            if live.panic_at.as_deref() == Some(f.name()) {
-                panic!(
-                    "test hook {PANIC_HOOK_VAR}: {} panics in {}",
-                    live.inst.name(),
-                    f.name()
-                );
+            #[cfg(test)]
+            if live.panic_at == Some(f.name()) {
+                panic!("test hook: {} panics in {}", live.inst.name(), f.name());
             }
             let status = match live.inst.check(f).and_then(|()| body(&mut live.inst)) {
                 Ok(s) => s,
@@ -335,6 +328,18 @@ pub(crate) mod ffi {
         let comp = registry::get::<Component<M>>(Kind::Instance, c)?;
         let live = comp.live.lock().ok()?;
         Some(f(&live.inst))
+    }
+
+    /// Unit tests: make live instance `c` panic inside every later call of `f` (until freed).
+    /// False when `c` is not a live instance.
+    #[cfg(test)]
+    pub(crate) fn panic_in<M: FmuModel>(c: fmi2Component, f: Function) -> bool {
+        let Some(comp) = registry::get::<Component<M>>(Kind::Instance, c) else {
+            return false;
+        };
+        let mut live = comp.live.lock().unwrap_or_else(PoisonError::into_inner);
+        live.panic_at = Some(f.name());
+        true
     }
 
     fn panic_message(p: &Box<dyn std::any::Any + Send>) -> String {
@@ -397,12 +402,13 @@ pub(crate) mod ffi {
                     "GUID {token:?} does not match the packed model's GUID {model_guid:?} (modelDescription.xml and resources/ are from different exports, or resources/model.json or a data file it names was changed)"
                 ));
             }
-            let panic_at = std::env::var(PANIC_HOOK_VAR)
-                .ok()
-                .and_then(|v| v.strip_prefix(&format!("{name}/")).map(str::to_string));
             let inst = Instance::new(&name, model_guid, model, logging_on != 0);
             let log = Logger { logger, env: Env(env), c_name };
-            let live = Mutex::new(Live { inst, panic_at });
+            let live = Mutex::new(Live {
+                inst,
+                #[cfg(test)]
+                panic_at: None,
+            });
             registry::insert(Kind::Instance, Component { log, live })
         }))
         .unwrap_or(std::ptr::null_mut())

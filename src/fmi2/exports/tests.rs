@@ -115,7 +115,7 @@ fn resources(content: &str) -> (tempfile::TempDir, PathBuf, String) {
     let guid = crate::sim::model_guid(content.as_bytes());
     (dir, res, guid)
 }
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// One mock instance driven through the generic exports.
 struct Fmu {
@@ -1017,4 +1017,157 @@ fn a_model_error_at_instantiate_returns_null_and_logs_an_error_naming_file_path_
             && m[0].2.contains("-250"),
         "{m:?}"
     );
+}
+// ---------------------------------------------------------------------------------------------
+// A panic inside an instance, through the exported C functions of the real engine (moved here
+// from tests/fmi_fuzz.rs: the hook that provokes it, `ffi::panic_in`, exists in unit tests only).
+
+/// An example model unpacked as an FMU's resources directory, instantiated through the exported
+/// `fmi2Instantiate` (the engine, [`Simulation`]), with its output value references.
+struct Real {
+    uri: CString,
+    guid: CString,
+    outputs: Vec<fmi2ValueReference>,
+    _dir: tempfile::TempDir,
+}
+
+const H: f64 = 1e-3;
+
+impl Real {
+    fn new(example: &str) -> Real {
+        let src = Path::new(env!("CARGO_MANIFEST_DIR")).join(example);
+        let text = std::fs::read_to_string(&src).unwrap();
+        let sim = Simulation::from_file(&src).unwrap();
+        // As `guideway export` packs it: the model file's bytes and its data files.
+        let packed = sim.packed_resources().unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let res = dir.path().join("resources");
+        std::fs::create_dir_all(&res).unwrap();
+        for (inside, data) in &packed {
+            let file = res.join(inside);
+            std::fs::create_dir_all(file.parent().unwrap()).unwrap();
+            std::fs::write(file, data).unwrap();
+        }
+        std::fs::write(res.join(crate::fmi2::sim_model::MODEL_FILE), &text).unwrap();
+        let guid = crate::sim::package_guid(text.as_bytes(), &packed);
+        let outputs = (0..sim.variables().len())
+            .filter(|&i| sim.variables()[i].causality == crate::sim::Causality::Output)
+            .map(|i| i as fmi2ValueReference)
+            .collect();
+        Real {
+            uri: CString::new(uri::path_to_file_uri(&res)).unwrap(),
+            guid: CString::new(guid).unwrap(),
+            outputs,
+            _dir: dir,
+        }
+    }
+    /// A valid instantiation; NULL on failure.
+    fn instantiate(&self, name: &str, log: &Log) -> fmi2Component {
+        let name = CString::new(name).unwrap();
+        let cb = callbacks(log);
+        // SAFETY: live C strings and callback struct for the call (the FMU copies them).
+        unsafe {
+            fmi2Instantiate(
+                name.as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                self.guid.as_ptr(),
+                self.uri.as_ptr(),
+                &cb,
+                0,
+                0,
+            )
+        }
+    }
+    /// Setup at t = 0, enter and exit initialization: the usual start.
+    fn start(c: fmi2Component) {
+        // SAFETY: `c` is a live instance.
+        unsafe {
+            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(fmi2EnterInitializationMode(c), OK);
+            assert_eq!(fmi2ExitInitializationMode(c), OK);
+        }
+    }
+    /// Every output, as bits.
+    fn outputs_bits(&self, c: fmi2Component) -> Vec<u64> {
+        let mut v = vec![0.0; self.outputs.len()];
+        // SAFETY: arrays of `outputs.len()` elements.
+        let s = unsafe { fmi2GetReal(c, self.outputs.as_ptr(), v.len(), v.as_mut_ptr()) };
+        assert_eq!(s, OK);
+        v.iter().map(|x| x.to_bits()).collect()
+    }
+    /// `steps` steps of a fresh instance; every output after every step.
+    fn trajectory(&self, steps: usize) -> Vec<Vec<u64>> {
+        let log = Log::default();
+        let c = self.instantiate("serial", &log);
+        assert!(!c.is_null());
+        Real::start(c);
+        let mut out = Vec::with_capacity(steps);
+        for k in 0..steps {
+            // SAFETY: a live instance.
+            assert_eq!(unsafe { fmi2DoStep(c, k as f64 * H, H, 0) }, OK);
+            out.push(self.outputs_bits(c));
+        }
+        fmi2FreeInstance(c);
+        out
+    }
+}
+
+/// A panic provoked inside one instance's fmi2DoStep is answered with fmi2Error and logged; the
+/// instance stays usable (a getter, fmi2Reset) and the other instances, of the same model and of
+/// another, step on bit for bit as in serial runs.
+#[test]
+fn panic_is_caught_at_the_boundary() {
+    let a = Real::new("examples/problem2_elevated_guideway.json");
+    let b = Real::new("examples/problem1_lateral_transient.json");
+    let steps = 30;
+    let ref_a = a.trajectory(steps);
+    let ref_b = b.trajectory(steps);
+    let logs = [Log::default(), Log::default(), Log::default()];
+    let victim = a.instantiate("victim", &logs[0]);
+    let bystander = a.instantiate("bystander", &logs[1]);
+    let other = b.instantiate("other", &logs[2]);
+    for c in [victim, bystander, other] {
+        assert!(!c.is_null());
+        Real::start(c);
+    }
+    assert!(ffi::panic_in::<Simulation>(victim, Function::DoStep));
+    // SAFETY: live instances, each used by this thread only.
+    unsafe {
+        assert_eq!(
+            fmi2DoStep(victim, 0.0, H, 0),
+            ERROR,
+            "a panic is answered with fmi2Error"
+        );
+        let text = logs[0].0.lock().unwrap().clone();
+        assert!(
+            text.iter()
+                .any(|(s, _, m)| *s == ERROR && m.contains("fmi2DoStep") && m.contains("panic")),
+            "the panic is logged with the function: {text:?}"
+        );
+        // The panic really happened: its own message reached the log.
+        assert!(
+            text.iter().any(|(_, _, m)| m.contains("test hook")),
+            "{text:?}"
+        );
+        // The instance is in the Error state: a getter is allowed, a step refused.
+        let mut t = f64::NAN;
+        let vr = a.outputs[0];
+        assert_eq!(fmi2GetReal(victim, &vr, 1, &mut t), OK);
+        assert!(t.is_finite());
+        assert_eq!(fmi2DoStep(victim, 0.0, H, 0), ERROR);
+        // Reset recovers it; the hook makes every fmi2DoStep of it panic.
+        assert_eq!(fmi2Reset(victim), OK);
+        Real::start(victim);
+        assert_eq!(fmi2DoStep(victim, 0.0, H, 0), ERROR);
+        for k in 0..steps {
+            let tk = k as f64 * H;
+            assert_eq!(fmi2DoStep(bystander, tk, H, 0), OK);
+            assert_eq!(fmi2DoStep(other, tk, H, 0), OK);
+            assert_eq!(a.outputs_bits(bystander), ref_a[k], "bystander, step {k}");
+            assert_eq!(b.outputs_bits(other), ref_b[k], "other model, step {k}");
+        }
+    }
+    fmi2FreeInstance(victim);
+    fmi2FreeInstance(bystander);
+    fmi2FreeInstance(other);
 }
