@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{build, configure, max_abs_diff, median, problem2, BenchResult, Flags};
+use common::{build, configure, examples_dir, max_abs_diff, median, problem2, BenchResult, Flags};
 use guideway::integrators::{Dynamics, Stats};
 use guideway::Simulation;
 use serde_json::{json, Value};
@@ -248,7 +248,10 @@ fn rhs_rate(calls: usize, repeats: usize) -> BenchResult<(f64, f64, usize)> {
     let q2: Vec<f64> = q.iter().map(|x| x + 1e-9).collect();
     let n = q.len();
     let mut a = vec![0.0; n];
-    let sys = sim.system_mut();
+    // A system of its own, built from the same model as the simulation builds its own (which is
+    // not public API to mutate).
+    let mut sys =
+        guideway::system::System::build(sim.model(), &examples_dir(), "problem2 (bench)")?;
     let mut fixed = Vec::new();
     let mut moving = Vec::new();
     for _ in 0..repeats {

@@ -638,8 +638,10 @@ impl Simulation {
     pub fn system(&self) -> &System {
         &self.sys
     }
-    /// Mutable access to the system (tests: dropping the moving-contact terms).
-    pub fn system_mut(&mut self) -> &mut System {
+    /// Mutable access to the system, for unit tests only (dropping the moving-contact terms, the
+    /// restart events): not in the built library.
+    #[cfg(test)]
+    pub(crate) fn system_mut(&mut self) -> &mut System {
         self.cache = None;
         &mut self.sys
     }
@@ -1628,3 +1630,6 @@ fn quantity_of_path(path: &str) -> crate::units::Quantity {
         _ => Dimensionless,
     }
 }
+
+#[cfg(test)]
+mod hook_tests;

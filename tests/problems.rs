@@ -150,52 +150,6 @@ fn problem3_flywheel_turns_pitch_into_roll() {
     assert!(dz < 0.1 * heave, "heave differs by {dz} (heave {heave})");
 }
 
-/// The paper: the multistep methods "should be very efficient ... however, some difficulties have
-/// been encountered when applying these to moving vehicles on elevated guideways". Their history
-/// spans the support crossings, where the contact forces' derivatives jump. Restarting at the known
-/// crossing times removes the trouble: with restarts ABM and Nordsieck agree with a converged
-/// solution far better than the same methods with the history carried across.
-#[test]
-fn multistep_methods_restart_at_support_crossings() {
-    let base = load("problem2_elevated_guideway.json").model().clone();
-    let with = |method: serde_json::Value, step: f64| {
-        let mut v = serde_json::to_value(&base).unwrap();
-        v["options"]["integrator"] = method;
-        v["options"]["step"] = serde_json::json!(step);
-        v["outputs"]["channels"] = serde_json::json!(["front_left_road.z", "body.z"]);
-        // Its plots name channels left out here (a model error since plots are checked at load).
-        v["outputs"]["plots"] = serde_json::json!([]);
-        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
-        Simulation::from_json_str(&v.to_string(), &dir, "p2.json").unwrap()
-    };
-    let reference = with(serde_json::json!({"method": "rk4"}), 2.5e-5)
-        .run(|_| {})
-        .unwrap();
-    let r = col(&reference, "front_left_road.z");
-    let err = |rec: &Recording| {
-        max_abs(
-            col(rec, "front_left_road.z")
-                .iter()
-                .zip(&r)
-                .map(|(a, b)| a - b),
-        )
-    };
-    for m in [
-        serde_json::json!({"method": "abm", "order": 4}),
-        serde_json::json!({"method": "nordsieck", "order": 4}),
-    ] {
-        let restarted = with(m.clone(), 2e-4).run(|_| {}).unwrap();
-        let mut carried = with(m.clone(), 2e-4);
-        carried.system_mut().events.clear();
-        let carried = carried.run(|_| {}).unwrap();
-        let (e1, e2) = (err(&restarted), err(&carried));
-        assert!(
-            e1 * 10.0 < e2,
-            "{m}: error {e1:e} with restarts, {e2:e} without"
-        );
-    }
-}
-
 /// The implicit methods go through `System::residual` (C^T M C a - C^T (F - M Ybar'')), a
 /// different path from the explicit methods' `accel`: Newmark on problem 2 agrees with RK4.
 #[test]

@@ -1,6 +1,7 @@
 //! Validation of the guideway mechanics against closed forms and independently converged
-//! solutions: Fryba's moving constant force, the moving mass (C' and C'' terms), a sprung mass
-//! crossing a span, a quarter car's frequency response.
+//! solutions: Fryba's moving constant force, a sprung mass crossing a span, a quarter car's
+//! frequency response. The moving mass (C' and C'' terms) needs a hook into the system that only
+//! unit tests have: src/sim/hook_tests.rs.
 
 use guideway::Simulation;
 use serde_json::{json, Value};
@@ -96,86 +97,6 @@ fn moving_constant_force_matches_fryba_closed_form() {
     assert!(
         peak > stat && peak < 1.7 * stat,
         "peak {peak} vs static {stat}"
-    );
-}
-
-/// A mass rigidly riding on the deck (a massive contact point: C(t) rows under the mass, so
-/// the C' and C'' terms carry the Coriolis and centripetal inertia of the moving mass) against
-/// the same mass on a very stiff spring (mass on an independent DOF: no C' or C'' terms reach the
-/// mass): the two converge as the spring stiffens. Dropping the C' and C'' terms changes the
-/// answer by far more than that difference.
-#[test]
-fn moving_mass_needs_the_c_dot_terms() {
-    let mv = 0.3 * MPL * L; // a heavy moving mass makes the convective terms visible
-    let v = 60.0;
-    let t_end = L / v;
-    let step = t_end / 20000.0;
-    let g = 9.80665;
-    let rigid = {
-        let mut m = span_model(
-            3,
-            v,
-            vec![json!({"name": "car", "components": ["z"]})],
-            vec![json!({"type": "mass", "name": "car_mass", "node": "car", "mass": mv})],
-            vec![json!({"type": "guideway", "dof": "car.z", "guideway": "line", "x0": 0.0})],
-            t_end,
-            step,
-            json!({"method": "rk4"}),
-        );
-        m["options"]["gravity"] = json!(true);
-        m
-    };
-    // The stiff spring's own frequency must stay far above the deck's: k = mv * (2 pi 400 Hz)^2.
-    let k = mv * (2.0 * PI * 400.0f64).powi(2);
-    let sprung = {
-        let mut m = span_model(
-            3,
-            v,
-            vec![
-                json!({"name": "car", "components": ["z"]}),
-                json!({"name": "road", "components": ["z"]}),
-            ],
-            vec![
-                json!({"type": "mass", "name": "car_mass", "node": "car", "mass": mv}),
-                json!({"type": "spring", "name": "stiff", "a": {"node": "road"}, "b": {"node": "car"}, "direction": "z", "k": k, "c": 2.0 * 0.7 * (k * mv).sqrt()}),
-            ],
-            vec![json!({"type": "guideway", "dof": "road.z", "guideway": "line", "x0": 0.0})],
-            t_end,
-            step / 4.0,
-            json!({"method": "rk4"}),
-        );
-        m["options"]["gravity"] = json!(true);
-        m["initial"] = json!({"type": "values", "displacements": {"car.z": -mv * g / k}});
-        m
-    };
-    let a = run(rigid.clone());
-    let b = run(sprung);
-    let mut s = sim(rigid);
-    s.system_mut().drop_moving_terms = true;
-    let c = s.run(|_| {}).unwrap();
-    let (ma, mb, mc) = (
-        a.column("deck.midspan").unwrap(),
-        b.column("deck.midspan").unwrap(),
-        c.column("deck.midspan").unwrap(),
-    );
-    let peak = ma.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let d_ab = ma
-        .iter()
-        .zip(&mb)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-    let d_ac = ma
-        .iter()
-        .zip(&mc)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-    // The stiff spring's static compression (mg/k ~ 1.6e-7 of the deck deflection scale) and its
-    // fast mode bound the difference: allow 2 % of the peak.
-    assert!(
-        d_ab < 0.02 * peak,
-        "rigid vs stiff-sprung: {d_ab:e}, peak {peak:e}"
-    );
-    assert!(
-        d_ac > 5.0 * d_ab && d_ac > 0.03 * peak,
-        "dropping C', C'': {d_ac:e} vs {d_ab:e} (peak {peak:e})"
     );
 }
 

@@ -572,6 +572,7 @@ impl System {
             events,
             probes,
             inputs: vec![InputValue::default(); fmi_inputs.len()],
+            #[cfg(test)]
             drop_moving_terms: false,
             warnings,
             scratch: Scratch::default(),

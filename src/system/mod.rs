@@ -244,8 +244,10 @@ pub struct System {
     pub probes: Vec<ProbeDef>,
     /// Current input values (set by the simulation).
     pub inputs: Vec<InputValue>,
-    /// Drop the C' and C'' terms (only to show in a test that they matter).
-    pub drop_moving_terms: bool,
+    /// Unit tests only (absent from the built library): drop the C' and C'' terms, to show that
+    /// they matter (src/sim/hook_tests.rs).
+    #[cfg(test)]
+    pub(crate) drop_moving_terms: bool,
     /// Things the user should know that do not stop the run.
     pub warnings: Vec<String>,
     scratch: Scratch,
@@ -324,6 +326,7 @@ impl System {
                     cf.dphi[k] *= v;
                     cf.ddphi[k] *= v * v;
                 }
+                #[cfg(test)]
                 if self.drop_moving_terms {
                     cf.dphi.iter_mut().for_each(|d| *d = 0.0);
                     cf.ddphi.iter_mut().for_each(|d| *d = 0.0);
