@@ -1018,6 +1018,7 @@ fn a_model_error_at_instantiate_returns_null_and_logs_an_error_naming_file_path_
         "{m:?}"
     );
 }
+
 // ---------------------------------------------------------------------------------------------
 // A panic inside an instance, through the exported C functions of the real engine (moved here
 // from tests/fmi_fuzz.rs: the hook that provokes it, `ffi::panic_in`, exists in unit tests only).
