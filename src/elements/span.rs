@@ -158,3 +158,134 @@ impl Element for Span {
         out.push((self.deflection(ydd, h), f64::NAN));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::elements::beam::linear_test::*;
+    use crate::model::Node;
+    use crate::system::DofMap;
+    use serde_json::json;
+
+    const L: f64 = 24.0;
+    const EI: f64 = 4.2e10;
+    const M: f64 = 9000.0;
+
+    /// A span node with `n` modes and its span element.
+    fn span(n: usize, zeta: f64, self_weight: bool) -> (DofMap, Box<dyn Element>) {
+        let nodes = [Node {
+            name: "deck".into(),
+            components: vec![],
+            modes: Some(n),
+        }];
+        let d = DofMap::new(&nodes, FILE).unwrap();
+        let v = json!({"node": "deck", "length": L, "EI": EI, "mass_per_length": M,
+                       "damping_ratio": zeta, "self_weight": self_weight});
+        let el = make(&d, build, v);
+        (d, el)
+    }
+
+    /// Midspan deflection from the element's own channel.
+    fn midspan(el: &dyn Element, q: &[f64]) -> f64 {
+        let mut out = Vec::new();
+        let z = vec![0.0; q.len()];
+        el.channel_values(&eval(0.0), q, &z, &z, &mut out);
+        out[0].0
+    }
+
+    #[test]
+    fn natural_frequencies_are_n_pi_over_l_squared_sqrt_ei_over_m() {
+        let n = 6;
+        let (_, el) = span(n, 0.0, false);
+        let els = [el];
+        let (k, _) = stiffness_damping(n, &els, &eval(0.0));
+        let w = omegas(&k, &mass(n, &els));
+        for (i, got) in w.iter().enumerate() {
+            let want = ((i + 1) as f64 * PI / L).powi(2) * (EI / M).sqrt();
+            assert!(
+                (got - want).abs() < 1e-12 * want,
+                "mode {}: {got} vs {want}",
+                i + 1
+            );
+        }
+    }
+
+    #[test]
+    fn static_midspan_load_deflects_p_l3_over_48_ei() {
+        // Modal statics: q_n = P phi_n(L/2) / K_nn; the series converges to P L^3 / (48 EI)
+        // with a tail of order 1/(6 N^3) relative for N modes kept.
+        let n = 199;
+        let (_, el) = span(n, 0.0, false);
+        let els = [el];
+        let (k, _) = stiffness_damping(n, &els, &eval(0.0));
+        let p = 1.5e5;
+        let q: Vec<f64> = (0..n)
+            .map(|i| p * ((i + 1) as f64 * PI / 2.0).sin() / k[(i, i)])
+            .collect();
+        let want = p * L.powi(3) / (48.0 * EI);
+        let got = midspan(els[0].as_ref(), &q);
+        assert!((got - want).abs() < 1e-7 * want, "{got} vs {want}");
+    }
+
+    #[test]
+    fn self_weight_sags_5_w_l4_over_384_ei() {
+        // Uniform load w = m g: the static modal solution of the element's own weight forces
+        // gives the midspan sag 5 w L^4 / (384 EI), downward. Without self_weight, no load.
+        let n = 49;
+        let g = 9.80665;
+        let c = EvalCtx {
+            t: 0.0,
+            speed: 0.0,
+            gravity: g,
+        };
+        let (_, el) = span(n, 0.0, true);
+        let els = [el];
+        let (k, _) = stiffness_damping(n, &els, &c);
+        let f = forces(n, &els, &c, &vec![0.0; n], &vec![0.0; n]);
+        let q: Vec<f64> = (0..n).map(|i| f[i] / k[(i, i)]).collect();
+        let want = -5.0 * M * g * L.powi(4) / (384.0 * EI);
+        let got = midspan(els[0].as_ref(), &q);
+        assert!((got - want).abs() < 1e-7 * want.abs(), "{got} vs {want}");
+        let (_, light) = span(n, 0.0, false);
+        let f = forces(n, &[light], &c, &vec![0.0; n], &vec![0.0; n]);
+        assert!(f.iter().all(|&v| v == 0.0));
+    }
+
+    #[test]
+    fn modal_damping_is_the_damping_ratio_of_every_mode() {
+        // D_nn / (2 M_nn w_n) = zeta, modes uncoupled, modal mass m L / 2.
+        let (n, zeta) = (4, 0.03);
+        let (_, el) = span(n, zeta, false);
+        let els = [el];
+        let (k, d) = stiffness_damping(n, &els, &eval(0.0));
+        let mm = mass(n, &els);
+        for i in 0..n {
+            assert!((mm[(i, i)] - M * L / 2.0).abs() < 1e-12 * M * L);
+            let w = (k[(i, i)] / mm[(i, i)]).sqrt();
+            assert!((d[(i, i)] / (2.0 * mm[(i, i)] * w) - zeta).abs() < 1e-12);
+            for j in 0..n {
+                if i != j {
+                    assert_eq!((k[(i, j)], d[(i, j)], mm[(i, j)]), (0.0, 0.0, 0.0));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn bad_span_parameters_name_path_and_value() {
+        let (d, _) = span(2, 0.0, false);
+        let base = json!({"node": "deck", "length": L, "EI": EI, "mass_per_length": M});
+        for (key, bad, path) in [
+            ("length", -24.0, "$.elements[0].length"),
+            ("EI", 0.0, "$.elements[0].EI"),
+            ("mass_per_length", -1.0, "$.elements[0].mass_per_length"),
+            ("damping_ratio", -0.1, "$.elements[0].damping_ratio"),
+        ] {
+            let mut v = base.clone();
+            v[key] = json!(bad);
+            let e = build(&v, "deck", &ctx(&d), "$.elements[0]").unwrap_err();
+            assert_eq!(e.path, path);
+            assert!(e.message.contains(&format!("{bad}")), "{e}");
+        }
+    }
+}
