@@ -72,36 +72,8 @@ enum Cmd {
     /// Run a model over a grid of parameter values (or a list of cases, or N seeds each), in
     /// parallel, resumably: DIR/cases.csv, summary.txt, plots.
     Sweep {
-        model: PathBuf,
-        /// `<path>=<start>:<stop>:<step>` or `<path>=<v1>,<v2>,...` (repeat for a grid).
-        #[arg(long = "param")]
-        params: Vec<String>,
-        /// A CSV list of cases instead: a header of paths (and optionally `seed`), one row each.
-        #[arg(long)]
-        cases: Option<PathBuf>,
-        /// Seeds per grid point: every roughness with a `seed` key gets base_seed + k (alone, a
-        /// Monte Carlo run of the model as it is). At most 1e6 cases (points x seeds) per sweep.
-        #[arg(long)]
-        seeds: Option<usize>,
-        #[arg(long, default_value_t = 1)]
-        base_seed: u64,
-        /// `max_abs(<channel>)`, `max(...)`, `min(...)`, `rms(...)`, `mean(...)`, `final(...)`,
-        /// `aw(...)` (ISO 2631-1 weighted rms, m/s2), `wz(...)` (Sperling's ride index).
-        #[arg(long = "metric", required = true)]
-        metrics: Vec<String>,
-        /// `<metric>=<value>`: a limit line on that metric's plot, counted in the summary.
-        #[arg(long = "limit")]
-        limits: Vec<String>,
-        /// `<x>=<label>`: a vertical mark on the plots (in plotted x units).
-        #[arg(long = "mark")]
-        marks: Vec<String>,
-        /// Plotted x = first parameter * this (3.6 turns m/s into km/h).
-        #[arg(long)]
-        x_scale: Option<f64>,
-        #[arg(long)]
-        x_label: Option<String>,
-        #[arg(long, short, default_value = "sweep")]
-        out: PathBuf,
+        #[command(flatten)]
+        args: guideway::sweep::SweepArgs,
         /// Worker threads (default: one per core).
         #[arg(long)]
         jobs: Option<usize>,
@@ -227,7 +199,7 @@ fn write_dirs(cmd: &Cmd) -> Vec<PathBuf> {
             d.extend(save_state.as_deref().map(parent));
             d
         }
-        Cmd::Sweep { out, .. } => vec![out.clone()],
+        Cmd::Sweep { args, .. } => vec![args.out.clone()],
         Cmd::Export { out, .. } | Cmd::Ssp { out, .. } | Cmd::Plot { out, .. } => {
             vec![parent(out)]
         }
@@ -291,89 +263,13 @@ fn run(cli: Cli) -> Result<()> {
             quiet,
         } => simulate(&model, &out, save_state.as_deref(), quiet),
         Cmd::Sweep {
-            model,
-            params,
-            cases,
-            seeds,
-            base_seed,
-            metrics,
-            limits,
-            marks,
-            x_scale,
-            x_label,
-            out,
+            args,
             jobs,
             quiet,
             print_cases,
             print_fingerprint,
-        } => {
-            // The sweep's own files never replace what it reads.
-            for f in ["cases.csv", "summary.txt", "journal.jsonl"] {
-                refuse_overwrite(
-                    &out.join(f),
-                    std::iter::once(("the model", model.as_path()))
-                        .chain(cases.as_deref().map(|c| ("the --cases list", c))),
-                )?;
-            }
-            let args = guideway::sweep::SweepArgs {
-                model,
-                params,
-                cases,
-                seeds,
-                base_seed,
-                metrics,
-                limits,
-                marks,
-                x_scale,
-                x_label,
-                out,
-            };
-            let spec = guideway::sweep::SweepSpec::from_args(&args)?;
-            if print_fingerprint {
-                println!("{}", spec.fingerprint()?);
-                return Ok(());
-            }
-            if print_cases {
-                out!("{}", case_list(&spec)?);
-                return Ok(());
-            }
-            let rep = guideway::sweep::run_sweep(
-                &spec,
-                &guideway::sweep::SweepOptions {
-                    jobs,
-                    progress: !quiet,
-                    stop_after: None,
-                },
-            )?;
-            out!(
-                "{}",
-                std::fs::read_to_string(spec.out.join("summary.txt")).unwrap_or_default()
-            );
-            for f in &rep.files {
-                outln!("wrote {}", f.display());
-            }
-            Ok(())
-        }
-        Cmd::Check { model } => {
-            let sim = Simulation::from_file(&model)?;
-            for w in sim.warnings() {
-                warn(format_args!("warning: {w}"));
-            }
-            let s = sim.system();
-            outln!(
-                "{}: ok: \"{}\", {} nodes, {} DOFs ({} independent), {} elements, {} constraints, {} known events, {} output channels",
-                model.display(),
-                sim.title(),
-                sim.model().nodes.len(),
-                s.dofs.len(),
-                s.nfree(),
-                s.elements.len(),
-                sim.model().constraints.len(),
-                sim.events().len(),
-                sim.channels().len()
-            );
-            Ok(())
-        }
+        } => sweep(&args, jobs, quiet, print_cases, print_fingerprint),
+        Cmd::Check { model } => check(&model),
         Cmd::Export {
             model,
             out,
@@ -402,80 +298,14 @@ fn run(cli: Cli) -> Result<()> {
             stop_time,
             step_size,
             out,
-        } => {
-            use guideway::fmu::ssp;
-            let components = fmus
-                .iter()
-                .map(|f| {
-                    let (name, path) = match f.split_once('=') {
-                        Some((n, p)) => (n.to_string(), PathBuf::from(p)),
-                        None => {
-                            let p = PathBuf::from(f);
-                            let n = p
-                                .file_stem()
-                                .map(|s| s.to_string_lossy().into_owned())
-                                .unwrap_or_default();
-                            (n, p)
-                        }
-                    };
-                    ssp::SspComponent { name, fmu: path }
-                })
-                .collect();
-            let mut conns = Vec::new();
-            for c in &connections {
-                let (a, b) = split_eq(c, "connect")?;
-                let ((fc, fv), (tc, tv)) = (ssp::parse_endpoint(a)?, ssp::parse_endpoint(b)?);
-                conns.push(ssp::SspConnection {
-                    from_component: fc,
-                    from_variable: fv,
-                    to_component: tc,
-                    to_variable: tv,
-                });
-            }
-            let mut parameters = Vec::new();
-            for p in &params {
-                let (a, v) = split_eq(p, "param")?;
-                let (component, variable) = ssp::parse_endpoint(a)?;
-                let value = v
-                    .trim()
-                    .parse::<f64>()
-                    .map_err(|e| Error::Usage(format!("--param \"{p}\": {e}")))?;
-                parameters.push(ssp::SspParameter {
-                    component,
-                    variable,
-                    value,
-                });
-            }
-            let system = ssp::SspSystem {
-                name: name.unwrap_or_else(|| {
-                    out.file_stem()
-                        .map(|s| s.to_string_lossy().into_owned())
-                        .unwrap_or_else(|| "system".into())
-                }),
-                components,
-                connections: conns,
-                parameters,
-                experiment: stop_time.map(|t| (0.0, Some(t))),
-                step_size,
-            };
-            refuse_overwrite(
-                &out,
-                system
-                    .components
-                    .iter()
-                    .map(|c| ("one of its FMUs", c.fmu.as_path())),
-            )?;
-            let r = ssp::write_ssp(&system, &out)?;
-            outln!(
-                "{}: {} components, {} connectors, {} connections, {} parameter values",
-                r.path.display(),
-                r.components,
-                r.connectors,
-                r.connections,
-                r.parameters
-            );
-            Ok(())
-        }
+        } => ssp(
+            &fmus,
+            &connections,
+            &params,
+            name,
+            (stop_time, step_size),
+            &out,
+        ),
         Cmd::Info { fmu } => {
             out!("{}", guideway::fmu::info(&fmu)?);
             Ok(())
@@ -485,34 +315,7 @@ fn run(cli: Cli) -> Result<()> {
             channels,
             units,
             weighting,
-        } => {
-            let text = std::fs::read_to_string(&results).map_err(|e| Error::io(&results, e))?;
-            let (system, warning) = results_units(&results, units.as_deref())?;
-            if let Some(w) = warning {
-                warn(format_args!("warning: {w}"));
-            }
-            let to_m = guideway::units::unit_of(system, guideway::units::Quantity::Length).factor;
-            let weighting = weighting
-                .map(|w| {
-                    use guideway::metrics::weighting::Weighting::*;
-                    [Wk, Wd, Wc, We, Wj, Wf]
-                        .into_iter()
-                        .find(|k| k.name().eq_ignore_ascii_case(&w))
-                        .ok_or_else(|| {
-                            Error::Usage(format!(
-                                "--weighting: Wk, Wd, Wc, We, Wj or Wf, got \"{w}\""
-                            ))
-                        })
-                })
-                .transpose()?;
-            let chans = (!channels.is_empty()).then_some(channels.as_slice());
-            outln!("# units of {}: {}", results.display(), system.name());
-            out!(
-                "{}",
-                guideway::metrics::metrics_report(&text, chans, None, weighting, to_m)?
-            );
-            Ok(())
-        }
+        } => metrics(&results, &channels, units.as_deref(), weighting.as_deref()),
         Cmd::Plot {
             results,
             channels,
@@ -541,6 +344,189 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// `guideway check`: load and validate, print the model's size.
+fn check(model: &Path) -> Result<()> {
+    let sim = Simulation::from_file(&model)?;
+    for w in sim.warnings() {
+        warn(format_args!("warning: {w}"));
+    }
+    let s = sim.system();
+    outln!(
+        "{}: ok: \"{}\", {} nodes, {} DOFs ({} independent), {} elements, {} constraints, {} known events, {} output channels",
+        model.display(),
+        sim.title(),
+        sim.model().nodes.len(),
+        s.dofs.len(),
+        s.nfree(),
+        s.elements.len(),
+        sim.model().constraints.len(),
+        sim.events().len(),
+        sim.channels().len()
+    );
+    Ok(())
+}
+
+/// `guideway ssp`: an SSP system from FMUs, connections and parameter values.
+fn ssp(
+    fmus: &[String],
+    connections: &[String],
+    params: &[String],
+    name: Option<String>,
+    (stop_time, step_size): (Option<f64>, Option<f64>),
+    out: &Path,
+) -> Result<()> {
+    use guideway::fmu::ssp;
+    let components = fmus
+        .iter()
+        .map(|f| {
+            let (name, path) = match f.split_once('=') {
+                Some((n, p)) => (n.to_string(), PathBuf::from(p)),
+                None => {
+                    let p = PathBuf::from(f);
+                    let n = p
+                        .file_stem()
+                        .map(|s| s.to_string_lossy().into_owned())
+                        .unwrap_or_default();
+                    (n, p)
+                }
+            };
+            ssp::SspComponent { name, fmu: path }
+        })
+        .collect();
+    let mut conns = Vec::new();
+    for c in connections {
+        let (a, b) = split_eq(c, "connect")?;
+        let ((fc, fv), (tc, tv)) = (ssp::parse_endpoint(a)?, ssp::parse_endpoint(b)?);
+        conns.push(ssp::SspConnection {
+            from_component: fc,
+            from_variable: fv,
+            to_component: tc,
+            to_variable: tv,
+        });
+    }
+    let mut parameters = Vec::new();
+    for p in params {
+        let (a, v) = split_eq(p, "param")?;
+        let (component, variable) = ssp::parse_endpoint(a)?;
+        let value = v
+            .trim()
+            .parse::<f64>()
+            .map_err(|e| Error::Usage(format!("--param \"{p}\": {e}")))?;
+        parameters.push(ssp::SspParameter {
+            component,
+            variable,
+            value,
+        });
+    }
+    let system = ssp::SspSystem {
+        name: name.unwrap_or_else(|| {
+            out.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "system".into())
+        }),
+        components,
+        connections: conns,
+        parameters,
+        experiment: stop_time.map(|t| (0.0, Some(t))),
+        step_size,
+    };
+    refuse_overwrite(
+        out,
+        system
+            .components
+            .iter()
+            .map(|c| ("one of its FMUs", c.fmu.as_path())),
+    )?;
+    let r = ssp::write_ssp(&system, out)?;
+    outln!(
+        "{}: {} components, {} connectors, {} connections, {} parameter values",
+        r.path.display(),
+        r.components,
+        r.connectors,
+        r.connections,
+        r.parameters
+    );
+    Ok(())
+}
+
+/// `guideway metrics`: ride-comfort metrics of a results.csv.
+fn metrics(
+    results: &Path,
+    channels: &[String],
+    units: Option<&str>,
+    weighting: Option<&str>,
+) -> Result<()> {
+    let text = std::fs::read_to_string(results).map_err(|e| Error::io(results, e))?;
+    let (system, warning) = results_units(results, units)?;
+    if let Some(w) = warning {
+        warn(format_args!("warning: {w}"));
+    }
+    let to_m = guideway::units::unit_of(system, guideway::units::Quantity::Length).factor;
+    let weighting = weighting
+        .map(|w| {
+            use guideway::metrics::weighting::Weighting::*;
+            [Wk, Wd, Wc, We, Wj, Wf]
+                .into_iter()
+                .find(|k| k.name().eq_ignore_ascii_case(w))
+                .ok_or_else(|| {
+                    Error::Usage(format!(
+                        "--weighting: Wk, Wd, Wc, We, Wj or Wf, got \"{w}\""
+                    ))
+                })
+        })
+        .transpose()?;
+    let chans = (!channels.is_empty()).then_some(channels);
+    outln!("# units of {}: {}", results.display(), system.name());
+    out!(
+        "{}",
+        guideway::metrics::metrics_report(&text, chans, None, weighting, to_m)?
+    );
+    Ok(())
+}
+
+/// `guideway sweep`: check what it would overwrite, build the spec, then print or run it.
+fn sweep(
+    args: &guideway::sweep::SweepArgs,
+    jobs: Option<usize>,
+    quiet: bool,
+    print_cases: bool,
+    print_fingerprint: bool,
+) -> Result<()> {
+    // The sweep's own files never replace what it reads.
+    for f in ["cases.csv", "summary.txt", "journal.jsonl"] {
+        refuse_overwrite(
+            &args.out.join(f),
+            std::iter::once(("the model", args.model.as_path()))
+                .chain(args.cases.as_deref().map(|c| ("the --cases list", c))),
+        )?;
+    }
+    let spec = guideway::sweep::SweepSpec::from_args(args)?;
+    if print_fingerprint {
+        println!("{}", spec.fingerprint()?);
+        return Ok(());
+    }
+    if print_cases {
+        out!("{}", case_list(&spec)?);
+        return Ok(());
+    }
+    let rep = guideway::sweep::run_sweep(
+        &spec,
+        &guideway::sweep::SweepOptions {
+            jobs,
+            progress: !quiet,
+            stop_after: None,
+        },
+    )?;
+    out!(
+        "{}",
+        std::fs::read_to_string(spec.out.join("summary.txt")).unwrap_or_default()
+    );
+    for f in &rep.files {
+        outln!("wrote {}", f.display());
+    }
+    Ok(())
 }
 
 fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) -> Result<()> {

@@ -10,6 +10,39 @@ from typing import List, Optional
 from .sweep import SweepArgs, SweepError, expand_cases, find_binary, main_progress, run_sweep
 
 
+# `guideway sweep`'s own options (the Rust `SweepArgs`, src/sweep/mod.rs), with its help text:
+# python/tests/test_dask_cli.py checks names, defaults and help against `guideway sweep --help`.
+# The binary checks the values (`--print-cases`); the plot options are only checked here.
+SWEEP_OPTIONS = [
+    (["model"], {}),
+    (["--param"], dict(dest="params", action="append", default=[],
+                       help="`<path>=<start>:<stop>:<step>` or `<path>=<v1>,<v2>,...` "
+                       "(repeat for a grid)")),
+    (["--cases"], dict(help="A CSV list of cases instead: a header of paths (and optionally "
+                       "`seed`), one row each")),
+    (["--seeds"], dict(type=int, help="Seeds per grid point: every roughness with a `seed` key "
+                       "gets base_seed + k (alone, a Monte Carlo run of the model as it is). At "
+                       "most 1e6 cases (points x seeds) per sweep")),
+    (["--base-seed"], dict(type=int, default=1)),
+    (["--metric"], dict(dest="metrics", action="append", required=True,
+                        help="`max_abs(<channel>)`, `max(...)`, `min(...)`, `rms(...)`, "
+                        "`mean(...)`, `final(...)`, `aw(...)` (ISO 2631-1 weighted rms, m/s2), "
+                        "`wz(...)` (Sperling's ride index)")),
+    (["--limit"], dict(dest="limits", action="append", default=[],
+                       help="`<metric>=<value>`: a limit line on that metric's plot, counted in "
+                       "the summary")),
+    (["--mark"], dict(dest="marks", action="append", default=[],
+                      help="`<x>=<label>`: a vertical mark on the plots (in plotted x units)")),
+    (["--x-scale"], dict(type=float,
+                         help="Plotted x = first parameter * this (3.6 turns m/s into km/h)")),
+    (["--x-label"], {}),
+    (["--out", "-o"], dict(default="sweep")),
+]
+
+# `guideway sweep` options the Dask CLI does not take: it expands cases itself with them.
+LOCAL_ONLY = ("--print-cases", "--print-fingerprint")
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m guideway_dask",
@@ -18,18 +51,9 @@ def parser() -> argparse.ArgumentParser:
     )
     sub = p.add_subparsers(dest="cmd", required=True)
     s = sub.add_parser("sweep", help="a parameter sweep / Monte Carlo run, one Dask task per case")
-    s.add_argument("model")
-    s.add_argument("--param", dest="params", action="append", default=[],
-                   help="<path>=<start>:<stop>:<step> or <path>=<v1>,<v2>,... (repeat for a grid)")
-    s.add_argument("--cases", help="a CSV list of cases instead")
-    s.add_argument("--seeds", type=int, help="seeds per grid point")
-    s.add_argument("--base-seed", type=int, default=1)
-    s.add_argument("--metric", dest="metrics", action="append", required=True)
-    s.add_argument("--limit", dest="limits", action="append", default=[])
-    s.add_argument("--mark", dest="marks", action="append", default=[])
-    s.add_argument("--x-scale", type=float)
-    s.add_argument("--x-label")
-    s.add_argument("--out", "-o", default="sweep")
+    for flags, kw in SWEEP_OPTIONS:
+        s.add_argument(*flags, **kw)
+    # Same names as `guideway sweep`'s, other meanings: a worker count, no progress bar.
     s.add_argument("--jobs", type=int,
                    help="without --scheduler: workers of the local cluster (one thread each; "
                    "default: one per core); ignored with --scheduler")

@@ -57,21 +57,43 @@ pub struct PlotOptions {
 }
 
 /// The raw command-line form of a sweep, turned into a [`SweepSpec`] by [`SweepSpec::from_args`].
-#[derive(Debug, Clone, Default)]
+///
+/// One definition for `guideway sweep` (flattened into its subcommand) and the Dask runner
+/// (`python/guideway_dask/cli.py`), whose option names and help text
+/// `python/tests/test_dask_cli.py` compares with `guideway sweep --help`. The doc comments
+/// below are that help text.
+#[derive(Debug, Clone, Default, clap::Args)]
 pub struct SweepArgs {
     pub model: PathBuf,
-    /// `path=start:stop:step` or `path=v1,v2,...`.
+    /// `<path>=<start>:<stop>:<step>` or `<path>=<v1>,<v2>,...` (repeat for a grid).
+    #[arg(long = "param")]
     pub params: Vec<String>,
+    /// A CSV list of cases instead: a header of paths (and optionally `seed`), one row each.
+    #[arg(long)]
     pub cases: Option<PathBuf>,
+    /// Seeds per grid point: every roughness with a `seed` key gets base_seed + k (alone, a
+    /// Monte Carlo run of the model as it is). At most 1e6 cases (points x seeds) per sweep.
+    #[arg(long)]
     pub seeds: Option<usize>,
+    #[arg(long, default_value_t = 1)]
     pub base_seed: u64,
+    /// `max_abs(<channel>)`, `max(...)`, `min(...)`, `rms(...)`, `mean(...)`, `final(...)`,
+    /// `aw(...)` (ISO 2631-1 weighted rms, m/s2), `wz(...)` (Sperling's ride index).
+    #[arg(long = "metric", required = true)]
     pub metrics: Vec<String>,
-    /// `metric=value`, the metric as written in `metrics` (or its index, 0-based).
+    /// `<metric>=<value>`: a limit line on that metric's plot, counted in the summary.
+    // The metric as written in `metrics`, or its 0-based index.
+    #[arg(long = "limit")]
     pub limits: Vec<String>,
-    /// `x=label` or `x`.
+    /// `<x>=<label>`: a vertical mark on the plots (in plotted x units).
+    #[arg(long = "mark")]
     pub marks: Vec<String>,
+    /// Plotted x = first parameter * this (3.6 turns m/s into km/h).
+    #[arg(long)]
     pub x_scale: Option<f64>,
+    #[arg(long)]
     pub x_label: Option<String>,
+    #[arg(long, short, default_value = "sweep")]
     pub out: PathBuf,
 }
 
