@@ -146,6 +146,8 @@ pub enum Error {
     Mock(#[from] crate::fmi2::mock::MockError),
     #[error("{path}: {message}")]
     Io { path: PathBuf, message: String },
+    #[error(transparent)]
+    Sweep(#[from] crate::sweep::SweepError),
     /// Untyped; going away as the layers that still use it get their own enum.
     #[error("{0}")]
     Usage(String),

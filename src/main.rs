@@ -1,13 +1,44 @@
 //! `guideway`: simulate vehicle-guideway models, export them as FMI 2.0 Co-Simulation FMUs.
 
 use clap::{Parser, Subcommand};
-use guideway::error::{Error, Result};
+use guideway::error::Error;
 use guideway::output::csv::{write_atomic, write_csv_into, Recording};
 use guideway::output::write::{refuse_overwrite, write_into, TempFile};
 use guideway::Simulation;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+/// What the command line itself refuses; everything below it is a [`guideway::error::Error`].
+#[derive(Debug, thiserror::Error)]
+enum CliError {
+    #[error(transparent)]
+    Guideway(#[from] Error),
+    #[error("cannot write to standard output: {0}")]
+    Stdout(std::io::Error),
+    /// An `X=Y` option without its `=`.
+    #[error("--{option} \"{text}\": expected X=Y")]
+    ExpectedPair { option: String, text: String },
+    #[error("--param \"{text}\": {source}")]
+    ParamValue {
+        text: String,
+        source: std::num::ParseFloatError,
+    },
+    #[error("--weighting: Wk, Wd, Wc, We, Wj or Wf, got \"{0}\"")]
+    Weighting(String),
+    #[error("--units: SI or lbf-in-s, got \"{0}\"")]
+    Units(String),
+    #[error("{}: the unit system of the results is unknown (no {}): give --units SI or --units lbf-in-s", .results.display(), .sidecar.display())]
+    UnknownUnits { results: PathBuf, sidecar: PathBuf },
+    #[error("plot: give at least one results.csv")]
+    NothingToPlot,
+    #[error("plot --difference: give two or more results.csv files")]
+    DifferenceOfOne,
+    #[error("{0}")]
+    Json(String),
+}
+
+type Result<T, E = CliError> = std::result::Result<T, E>;
 
 /// Exit status when standard output is a closed pipe (`guideway schema | head -c1`): 141, what
 /// a program killed by SIGPIPE reports, so that `set -o pipefail` sees the same as with other
@@ -31,9 +62,7 @@ fn emit(args: std::fmt::Arguments) -> Result<()> {
             // Every file is complete by the time anything is printed: nothing to clean up.
             std::process::exit(EXIT_BROKEN_PIPE.into())
         }
-        Err(e) => Err(Error::Usage(format!(
-            "cannot write to standard output: {e}"
-        ))),
+        Err(e) => Err(CliError::Stdout(e)),
     }
 }
 
@@ -339,7 +368,7 @@ fn run(cli: Cli) -> Result<()> {
             outln!(
                 "{}",
                 serde_json::to_string_pretty(&guideway::model::schema())
-                    .map_err(|e| Error::Usage(e.to_string()))?
+                    .map_err(|e| CliError::Json(e.to_string()))?
             );
             Ok(())
         }
@@ -413,7 +442,10 @@ fn ssp(
         let value = v
             .trim()
             .parse::<f64>()
-            .map_err(|e| Error::Usage(format!("--param \"{p}\": {e}")))?;
+            .map_err(|source| CliError::ParamValue {
+                text: p.clone(),
+                source,
+            })?;
         parameters.push(ssp::SspParameter {
             component,
             variable,
@@ -470,11 +502,7 @@ fn metrics(
             [Wk, Wd, Wc, We, Wj, Wf]
                 .into_iter()
                 .find(|k| k.name().eq_ignore_ascii_case(w))
-                .ok_or_else(|| {
-                    Error::Usage(format!(
-                        "--weighting: Wk, Wd, Wc, We, Wj or Wf, got \"{w}\""
-                    ))
-                })
+                .ok_or_else(|| CliError::Weighting(w.to_string()))
         })
         .transpose()?;
     let chans = (!channels.is_empty()).then_some(channels);
@@ -538,7 +566,8 @@ fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) ->
         .map_err(|e| Error::io(out, format!("cannot create the output directory: {e}")))?;
     // Nothing the run writes may be what it reads: the model, its data files, or (for the state
     // file) one of the run's own files.
-    let plot_names = guideway::output::plot_files(&sim.model().outputs.plots, sim.file())?;
+    let plot_names = guideway::output::plot_files(&sim.model().outputs.plots, sim.file())
+        .map_err(Error::from)?;
     let csv = out.join("results.csv");
     let summary_path = out.join("summary.txt");
     let mut outputs = vec![
@@ -599,7 +628,7 @@ fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) ->
     let plots = write_plots(&sim, &rec, out, &plot_names)?;
     if let Some(tmp) = state_tmp {
         let text = serde_json::to_string_pretty(&sim.saved_state())
-            .map_err(|e| Error::Usage(e.to_string()))?;
+            .map_err(|e| CliError::Json(e.to_string()))?;
         write_into(tmp, |w| w.write_all(text.as_bytes()))?;
     }
     let stats = sim.stats();
@@ -645,7 +674,7 @@ fn write_results_meta(sim: &Simulation, model: &Path, csv: &Path) -> Result<Path
         command: Some(std::env::args().collect::<Vec<_>>().join(" ")),
         channels,
     };
-    write_meta(csv, &meta)
+    Ok(write_meta(csv, &meta)?)
 }
 
 fn summary(
@@ -800,7 +829,7 @@ fn results_units(
     let given = given
         .map(|u| {
             UnitSystem::parse(u)
-                .ok_or_else(|| Error::Usage(format!("--units: SI or lbf-in-s, got \"{u}\"")))
+                .ok_or_else(|| CliError::Units(u.to_string()))
         })
         .transpose()?;
     let meta = guideway::output::meta::read_meta(results)?;
@@ -827,11 +856,10 @@ fn results_units(
         )),
         (Some(g), _) => Ok((g, None)),
         (None, Some(r)) => Ok((r, None)),
-        (None, None) => Err(Error::Usage(format!(
-            "{}: the unit system of the results is unknown (no {}): give --units SI or --units lbf-in-s",
-            results.display(),
-            side.display()
-        ))),
+        (None, None) => Err(CliError::UnknownUnits {
+            results: results.to_path_buf(),
+            sidecar: side,
+        }),
     }
 }
 
@@ -881,12 +909,10 @@ fn plot_runs(results: &[PathBuf], channels: &[String], out: &Path, o: PlotLabels
     } = o;
     use guideway::output::plot::{plot_panels, Panel, Series};
     if results.is_empty() {
-        return Err(Error::Usage("plot: give at least one results.csv".into()));
+        return Err(CliError::NothingToPlot);
     }
     if difference && results.len() < 2 {
-        return Err(Error::Usage(
-            "plot --difference: give two or more results.csv files".into(),
-        ));
+        return Err(CliError::DifferenceOfOne);
     }
     let mut recs = Vec::new();
     let mut units: Vec<String> = Vec::new();
@@ -956,13 +982,13 @@ fn plot_runs(results: &[PathBuf], channels: &[String], out: &Path, o: PlotLabels
     if difference {
         for (k, (rec, run)) in recs.iter().zip(&names).enumerate().skip(1) {
             if rec.time != recs[0].time {
-                return Err(Error::io(
+                return Err(CliError::from(Error::io(
                     results[k].as_path(),
                     format!(
                         "plot --difference: its times differ from those of {}",
                         names[0]
                     ),
-                ));
+                )));
             }
             for (j, c) in channels.iter().enumerate() {
                 let d: Vec<f64> = columns[k][j]
@@ -1002,5 +1028,8 @@ fn plot_runs(results: &[PathBuf], channels: &[String], out: &Path, o: PlotLabels
 /// `X=Y` -> (X, Y), for the `ssp` options.
 fn split_eq<'a>(s: &'a str, what: &str) -> Result<(&'a str, &'a str)> {
     s.split_once('=')
-        .ok_or_else(|| Error::Usage(format!("--{what} \"{s}\": expected X=Y")))
+        .ok_or_else(|| CliError::ExpectedPair {
+            option: what.to_string(),
+            text: s.to_string(),
+        })
 }

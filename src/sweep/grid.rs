@@ -1,6 +1,7 @@
 //! The cases of a sweep: a cartesian grid of parameter ranges, or a list file with one case per
 //! row; each grid point repeated for every seed.
 
+use super::SweepError;
 use crate::error::{Error, Result};
 
 /// One swept parameter: a model value by path and the values it takes.
@@ -23,7 +24,13 @@ impl ParamSpec {
     /// it lies on the grid (within 1e-9 of a step, so that decimal steps are not lost to rounding);
     /// value i is computed as `start + i * step`, never by accumulation.
     pub fn parse(text: &str) -> Result<ParamSpec> {
-        let usage = |m: String| Error::Usage(format!("--param \"{text}\": {m}"));
+        let usage = |message: String| {
+            Error::from(SweepError::Option {
+                option: "--param",
+                text: text.to_string(),
+                message,
+            })
+        };
         let (path, spec) = text.split_once('=').ok_or_else(|| {
             usage("expected <path>=<start>:<stop>:<step> or <path>=<v1>,<v2>,...".into())
         })?;
@@ -118,14 +125,20 @@ impl CaseSource {
     /// Read a list file: a header of parameter paths (and optionally `seed`), then one row of
     /// numbers per case. Blank lines and lines starting with '#' are skipped.
     pub fn read_list(text: &str, label: &str) -> Result<CaseSource> {
-        let bad = |line: usize, m: String| Error::Usage(format!("{label}: line {line}: {m}"));
+        let bad = |line: usize, message: String| {
+            Error::from(SweepError::ListLine {
+                file: label.to_string(),
+                line,
+                message,
+            })
+        };
         let mut lines = text
             .lines()
             .enumerate()
             .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-        let (hl, header) = lines
-            .next()
-            .ok_or_else(|| Error::Usage(format!("{label}: empty case list")))?;
+        let (hl, header) = lines.next().ok_or_else(|| SweepError::EmptyList {
+            file: label.to_string(),
+        })?;
         let cols: Vec<String> = header
             .split(',')
             .map(|c| c.trim().trim_matches('"').to_string())
@@ -187,7 +200,10 @@ impl CaseSource {
             rows.push(row);
         }
         if rows.is_empty() {
-            return Err(Error::Usage(format!("{label}: no cases")));
+            return Err(SweepError::NoCases {
+                file: label.to_string(),
+            }
+            .into());
         }
         Ok(CaseSource::List {
             paths,
@@ -212,7 +228,7 @@ impl CaseSource {
     pub fn count(&self, seeds: Option<Seeds>) -> Result<usize> {
         let per = seeds.map_or(1, |s| s.count);
         if per == 0 {
-            return Err(Error::Usage("--seeds must be >= 1".into()));
+            return Err(SweepError::NoSeeds.into());
         }
         let points = self.points();
         let total = points.and_then(|n| n.checked_mul(per));
@@ -227,12 +243,13 @@ impl CaseSource {
                 };
                 let (points, total) = (show(points), show(total));
                 let per = show(Some(per));
-                Err(Error::Usage(format!(
-                    "the sweep has {points} grid points x {per} seeds = {total} cases: more \
-                     than the limit of {MAX_CASES:e} cases per sweep (every case is held in \
-                     memory and in the journal); split it into several sweeps, each with its \
-                     own --out (e.g. sub-ranges of a --param, or --base-seed ranges)"
-                )))
+                Err(SweepError::TooManyCases {
+                    points,
+                    per,
+                    total,
+                    max: MAX_CASES,
+                }
+                .into())
             }
         }
     }
@@ -241,16 +258,12 @@ impl CaseSource {
     /// seeds `base, base + 1, ...` (case id = point * count + k).
     pub fn cases(&self, seeds: Option<Seeds>) -> Result<Vec<Case>> {
         if let (CaseSource::List { seeds: Some(_), .. }, Some(_)) = (self, seeds) {
-            return Err(Error::Usage(
-                "the case list has a seed column: --seeds cannot be used with it".into(),
-            ));
+            return Err(SweepError::SeedColumnAndSeeds.into());
         }
         let paths = self.paths();
         for (j, p) in paths.iter().enumerate() {
             if paths[..j].contains(p) {
-                return Err(Error::Usage(format!(
-                    "parameter {p} is given twice: each model value can be swept once"
-                )));
+                return Err(SweepError::ParamTwice { path: p.clone() }.into());
             }
         }
         // The bound first: nothing below allocates more than MAX_CASES cases.
@@ -258,10 +271,7 @@ impl CaseSource {
         let per = seeds.map_or(1, |s| s.count);
         if let Some(s) = seeds {
             if s.base.checked_add(per as u64 - 1).is_none() {
-                return Err(Error::Usage(format!(
-                    "--base-seed {} + --seeds {per}: the last seed overflows a 64-bit integer",
-                    s.base
-                )));
+                return Err(SweepError::SeedOverflow { base: s.base, per }.into());
             }
         }
         let points: Vec<(Vec<f64>, Option<u64>)> = match self {

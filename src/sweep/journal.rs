@@ -5,6 +5,7 @@
 //! journal of another sweep is refused. A last line cut short by an interruption (no newline)
 //! is dropped on reading and the file is truncated to its last complete line before appending.
 
+use super::SweepError;
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -68,10 +69,10 @@ impl Journal {
                         || header.fingerprint != fingerprint
                         || header.cases != cases
                     {
-                        return Err(Error::Usage(format!(
-                            "{} belongs to a different sweep (the model, parameters, seeds or metrics changed): use another --out directory, or delete the journal to start afresh",
-                            path.display()
-                        )));
+                        return Err(SweepError::ForeignJournal {
+                            journal: path.to_path_buf(),
+                        }
+                        .into());
                     }
                 }
             }
@@ -115,7 +116,8 @@ impl Journal {
                 fingerprint: fingerprint.to_string(),
                 cases,
             };
-            let line = serde_json::to_string(&h).map_err(|e| Error::Usage(e.to_string()))?;
+            let line =
+                serde_json::to_string(&h).map_err(|e| SweepError::JournalLine(e.to_string()))?;
             writeln!(file, "{line}").map_err(io)?;
             file.sync_all().map_err(io)?;
         }
@@ -130,7 +132,8 @@ impl Journal {
 
     /// Append one entry and make it durable before returning.
     pub fn append(&mut self, e: &Entry) -> Result<()> {
-        let mut line = serde_json::to_string(e).map_err(|err| Error::Usage(err.to_string()))?;
+        let mut line =
+            serde_json::to_string(e).map_err(|err| SweepError::JournalLine(err.to_string()))?;
         line.push('\n');
         // One write call per line: with O_APPEND the line lands whole at the end.
         self.file

@@ -3,6 +3,7 @@
 //! One function per row of [`FUNCTIONS`] (ISO 2631 `aw` and Sperling's `wz` among them, from
 //! `crate::metrics`): adding one is one line there.
 
+use super::{MetricError, SweepError};
 use crate::error::{Error, Result};
 
 /// What a metric function sees besides the samples: the channel and the model's length unit.
@@ -14,7 +15,7 @@ pub struct MetricCtx<'a> {
 }
 
 /// A metric function: (context, time, samples) -> value, or why it cannot be computed.
-pub type MetricFn = fn(&MetricCtx, &[f64], &[f64]) -> std::result::Result<f64, String>;
+pub type MetricFn = fn(&MetricCtx, &[f64], &[f64]) -> std::result::Result<f64, MetricError>;
 
 /// Every metric function: name, implementation, description.
 pub const FUNCTIONS: &[(&str, MetricFn, &str)] = &[
@@ -49,7 +50,13 @@ impl Metric {
     /// Parse `func(channel)`; unknown functions are refused with the list of known ones.
     pub fn parse(text: &str) -> Result<Metric> {
         let t = text.trim();
-        let usage = |m: &str| Error::Usage(format!("--metric \"{text}\": {m}"));
+        let usage = |m: &str| {
+            Error::from(SweepError::Option {
+                option: "--metric",
+                text: text.to_string(),
+                message: m.to_string(),
+            })
+        };
         let (func, rest) = t
             .split_once('(')
             .ok_or_else(|| usage("expected <function>(<channel>)"))?;
@@ -76,7 +83,7 @@ impl Metric {
     }
 
     /// Evaluate on a channel's samples.
-    pub fn eval(&self, time: &[f64], y: &[f64]) -> std::result::Result<f64, String> {
+    pub fn eval(&self, time: &[f64], y: &[f64]) -> std::result::Result<f64, MetricError> {
         self.eval_in(time, y, 1.0)
     }
 
@@ -86,7 +93,7 @@ impl Metric {
         time: &[f64],
         y: &[f64],
         unit_to_m: f64,
-    ) -> std::result::Result<f64, String> {
+    ) -> std::result::Result<f64, MetricError> {
         let ctx = MetricCtx {
             channel: &self.channel,
             unit_to_m,
@@ -95,69 +102,69 @@ impl Metric {
             .iter()
             .find(|(n, _, _)| *n == self.func)
             .map(|e| e.1)
-            .ok_or_else(|| format!("unknown function {}", self.func))?;
-        f(&ctx, time, y).map_err(|e| format!("{}: {e}", self.text))
+            .ok_or_else(|| MetricError::UnknownFunction(self.func.clone()))?;
+        f(&ctx, time, y).map_err(|e| MetricError::In {
+            metric: self.text.clone(),
+            source: Box::new(e),
+        })
     }
 }
 
-fn nonempty(y: &[f64]) -> std::result::Result<(), String> {
+fn nonempty(y: &[f64]) -> std::result::Result<(), MetricError> {
     if y.is_empty() {
-        Err("no samples".into())
+        Err(MetricError::NoSamples)
     } else {
         Ok(())
     }
 }
-fn max_abs(_c: &MetricCtx, _t: &[f64], y: &[f64]) -> std::result::Result<f64, String> {
+fn max_abs(_c: &MetricCtx, _t: &[f64], y: &[f64]) -> std::result::Result<f64, MetricError> {
     nonempty(y)?;
     Ok(y.iter().fold(0.0f64, |m, v| m.max(v.abs())))
 }
-fn max(_c: &MetricCtx, _t: &[f64], y: &[f64]) -> std::result::Result<f64, String> {
+fn max(_c: &MetricCtx, _t: &[f64], y: &[f64]) -> std::result::Result<f64, MetricError> {
     nonempty(y)?;
     Ok(y.iter().copied().fold(f64::NEG_INFINITY, f64::max))
 }
-fn min(_c: &MetricCtx, _t: &[f64], y: &[f64]) -> std::result::Result<f64, String> {
+fn min(_c: &MetricCtx, _t: &[f64], y: &[f64]) -> std::result::Result<f64, MetricError> {
     nonempty(y)?;
     Ok(y.iter().copied().fold(f64::INFINITY, f64::min))
 }
-fn rms(_c: &MetricCtx, _t: &[f64], y: &[f64]) -> std::result::Result<f64, String> {
+fn rms(_c: &MetricCtx, _t: &[f64], y: &[f64]) -> std::result::Result<f64, MetricError> {
     nonempty(y)?;
     Ok((y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt())
 }
-fn mean(_c: &MetricCtx, _t: &[f64], y: &[f64]) -> std::result::Result<f64, String> {
+fn mean(_c: &MetricCtx, _t: &[f64], y: &[f64]) -> std::result::Result<f64, MetricError> {
     nonempty(y)?;
     Ok(y.iter().sum::<f64>() / y.len() as f64)
 }
-fn last(_c: &MetricCtx, _t: &[f64], y: &[f64]) -> std::result::Result<f64, String> {
-    y.last().copied().ok_or_else(|| "no samples".into())
+fn last(_c: &MetricCtx, _t: &[f64], y: &[f64]) -> std::result::Result<f64, MetricError> {
+    y.last().copied().ok_or(MetricError::NoSamples)
 }
 /// The axis of an acceleration channel from its component (`body.z.acc` -> z).
-fn axis(c: &MetricCtx) -> std::result::Result<crate::metrics::Axis, String> {
+fn axis(c: &MetricCtx) -> std::result::Result<crate::metrics::Axis, MetricError> {
     let base = c.channel.strip_suffix(".acc").unwrap_or(c.channel);
     match base.rsplit('.').next() {
         Some("x") => Ok(crate::metrics::Axis::X),
         Some("y") => Ok(crate::metrics::Axis::Y),
         Some("z") | Some("midspan_acc") => Ok(crate::metrics::Axis::Z),
-        _ => Err(format!(
-            "cannot tell the axis of \"{}\" (want an x, y or z acceleration)",
-            c.channel
-        )),
+        _ => Err(MetricError::UnknownAxis(c.channel.to_string())),
     }
 }
-fn step(t: &[f64]) -> std::result::Result<f64, String> {
+fn step(t: &[f64]) -> std::result::Result<f64, MetricError> {
     if t.len() < 2 {
-        return Err("fewer than two samples".into());
+        return Err(MetricError::TooFewSamples);
     }
     Ok((t[t.len() - 1] - t[0]) / (t.len() - 1) as f64)
 }
-fn aw(c: &MetricCtx, t: &[f64], y: &[f64]) -> std::result::Result<f64, String> {
+fn aw(c: &MetricCtx, t: &[f64], y: &[f64]) -> std::result::Result<f64, MetricError> {
     crate::metrics::channel_metrics(y, step(t)?, axis(c)?, c.unit_to_m)
         .map(|m| m.a_w)
-        .map_err(|e| e.to_string())
+        .map_err(|e| MetricError::Comfort(e.to_string()))
 }
-fn wz(c: &MetricCtx, t: &[f64], y: &[f64]) -> std::result::Result<f64, String> {
+fn wz(c: &MetricCtx, t: &[f64], y: &[f64]) -> std::result::Result<f64, MetricError> {
     crate::metrics::channel_metrics(y, step(t)?, axis(c)?, c.unit_to_m)
         .map(|m| m.wz)
-        .map_err(|e| e.to_string())
+        .map_err(|e| MetricError::Comfort(e.to_string()))
 }
 
 #[cfg(test)]

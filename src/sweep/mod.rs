@@ -10,6 +10,7 @@
 //! A case's result depends only on the model, its values and its seed: each case has its own
 //! `Simulation`, nothing is shared between threads but the journal.
 
+pub mod error;
 pub mod grid;
 pub mod journal;
 pub mod metric;
@@ -18,6 +19,7 @@ pub mod report;
 
 use crate::error::{Error, Result};
 use crate::sim::Simulation;
+pub use error::{MetricError, SweepError};
 pub use grid::{Case, CaseSource, ParamSpec, Seeds};
 pub use journal::Entry;
 pub use metric::Metric;
@@ -139,76 +141,25 @@ impl SweepSpec {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."));
-        let cases = match (&a.cases, a.params.is_empty()) {
-            (Some(_), false) => {
-                return Err(Error::Usage(
-                    "give either --param ranges or a --cases list, not both".into(),
-                ))
-            }
-            // Seeds alone are a Monte Carlo sweep: one grid point (no parameters), N seeds.
-            (None, true) if a.seeds.is_some() => CaseSource::Grid(Vec::new()),
-            (None, true) => return Err(Error::Usage(
-                "nothing to sweep: give --param <path>=<start>:<stop>:<step>, --cases <list.csv> or --seeds <N>"
-                    .into(),
-            )),
-            (Some(p), true) => {
-                let text = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
-                CaseSource::read_list(&text, &p.display().to_string())?
-            }
-            (None, false) => CaseSource::Grid(
-                a.params
-                    .iter()
-                    .map(|p| ParamSpec::parse(p))
-                    .collect::<Result<_>>()?,
-            ),
-        };
+        let cases = case_source(a)?;
         let metrics: Vec<Metric> = a
             .metrics
             .iter()
             .map(|m| Metric::parse(m))
             .collect::<Result<_>>()?;
         if metrics.is_empty() {
-            return Err(Error::Usage(
-                "give at least one --metric, e.g. max_abs(deck.midspan_acc)".into(),
-            ));
+            return Err(SweepError::NoMetric.into());
         }
-        let mut limits = Vec::new();
-        for l in &a.limits {
-            let (m, v) = l.rsplit_once('=').ok_or_else(|| {
-                Error::Usage(format!("--limit \"{l}\": expected <metric>=<value>"))
-            })?;
-            let v: f64 = v
-                .trim()
-                .parse()
-                .map_err(|_| Error::Usage(format!("--limit \"{l}\": \"{v}\" is not a number")))?;
-            let wanted = Metric::parse(m)
-                .map(|x| x.text)
-                .unwrap_or_else(|_| m.trim().to_string());
-            let k = metrics
-                .iter()
-                .position(|x| x.text == wanted)
-                .or_else(|| {
-                    m.trim()
-                        .parse::<usize>()
-                        .ok()
-                        .filter(|&k| k < metrics.len())
-                })
-                .ok_or_else(|| {
-                    Error::Usage(format!(
-                        "--limit \"{l}\": \"{m}\" is not one of the --metric expressions"
-                    ))
-                })?;
-            limits.push((k, v));
-        }
-        let mut marks = Vec::new();
-        for m in &a.marks {
-            let (x, label) = m.split_once('=').unwrap_or((m.as_str(), ""));
-            let x: f64 = x
-                .trim()
-                .parse()
-                .map_err(|_| Error::Usage(format!("--mark \"{m}\": \"{x}\" is not a number")))?;
-            marks.push((x, label.to_string()));
-        }
+        let limits = a
+            .limits
+            .iter()
+            .map(|l| parse_limit(l, &metrics))
+            .collect::<Result<_>>()?;
+        let marks = a
+            .marks
+            .iter()
+            .map(|m| parse_mark(m))
+            .collect::<Result<_>>()?;
         Ok(SweepSpec {
             model_text,
             base_dir,
@@ -301,6 +252,68 @@ fn parse_model(spec: &SweepSpec) -> Result<Value> {
     })?)
 }
 
+/// The cases of `--param` ranges, a `--cases` list or `--seeds` alone (one of them).
+fn case_source(a: &SweepArgs) -> Result<CaseSource> {
+    Ok(match (&a.cases, a.params.is_empty()) {
+        (Some(_), false) => return Err(SweepError::ParamsAndCases.into()),
+        // Seeds alone are a Monte Carlo sweep: one grid point (no parameters), N seeds.
+        (None, true) if a.seeds.is_some() => CaseSource::Grid(Vec::new()),
+        (None, true) => return Err(SweepError::NothingToSweep.into()),
+        (Some(p), true) => {
+            let text = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
+            CaseSource::read_list(&text, &p.display().to_string())?
+        }
+        (None, false) => CaseSource::Grid(
+            a.params
+                .iter()
+                .map(|p| ParamSpec::parse(p))
+                .collect::<Result<_>>()?,
+        ),
+    })
+}
+
+/// `--limit <metric>=<value>`: (index of the metric, value); the metric as written in a
+/// `--metric` (or its 0-based index).
+fn parse_limit(l: &str, metrics: &[Metric]) -> Result<(usize, f64)> {
+    let bad = |message: String| SweepError::Option {
+        option: "--limit",
+        text: l.to_string(),
+        message,
+    };
+    let (m, v) = l
+        .rsplit_once('=')
+        .ok_or_else(|| bad("expected <metric>=<value>".into()))?;
+    let v: f64 = v
+        .trim()
+        .parse()
+        .map_err(|_| bad(format!("\"{v}\" is not a number")))?;
+    let wanted = Metric::parse(m)
+        .map(|x| x.text)
+        .unwrap_or_else(|_| m.trim().to_string());
+    let k = metrics
+        .iter()
+        .position(|x| x.text == wanted)
+        .or_else(|| {
+            m.trim()
+                .parse::<usize>()
+                .ok()
+                .filter(|&k| k < metrics.len())
+        })
+        .ok_or_else(|| bad(format!("\"{m}\" is not one of the --metric expressions")))?;
+    Ok((k, v))
+}
+
+/// `--mark <x>=<label>` (or `<x>`): a vertical mark at x.
+fn parse_mark(m: &str) -> Result<(f64, String)> {
+    let (x, label) = m.split_once('=').unwrap_or((m, ""));
+    let x: f64 = x.trim().parse().map_err(|_| SweepError::Option {
+        option: "--mark",
+        text: m.to_string(),
+        message: format!("\"{x}\" is not a number"),
+    })?;
+    Ok((x, label.to_string()))
+}
+
 /// The metric channels, each once, in first-use order.
 fn metric_channels(spec: &SweepSpec) -> Vec<String> {
     let mut channels: Vec<String> = Vec::new();
@@ -321,7 +334,7 @@ fn probe_simulation(spec: &SweepSpec, base: &Value, channels: &[String]) -> Resu
         values: Vec::new(),
         seed: None,
     };
-    let v = case_model(base, &[], &probe, &[], channels).map_err(Error::Usage)?;
+    let v = case_model(base, &[], &probe, &[], channels).map_err(SweepError::CaseModel)?;
     Simulation::from_json_str(&v.to_string(), &spec.base_dir, &spec.model_label)
 }
 
@@ -381,7 +394,9 @@ fn run_case(
                     let col = rec.column(&m.channel).ok_or_else(|| {
                         format!("{}: channel \"{}\" was not recorded", m.text, m.channel)
                     })?;
-                    let x = m.eval_in(&rec.time, &col, to_m)?;
+                    let x = m
+                        .eval_in(&rec.time, &col, to_m)
+                        .map_err(|e| e.to_string())?;
                     Ok(x.is_finite().then_some(x))
                 })
                 .collect()
@@ -436,10 +451,10 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
     let seed_paths = if spec.seeds.is_some() || cases.iter().any(|c| c.seed.is_some()) {
         let s = seed_paths(&base);
         if s.is_empty() {
-            return Err(Error::Usage(format!(
-                "{}: seeds were asked for, but no roughness entry has a \"seed\" key",
-                spec.model_label
-            )));
+            return Err(SweepError::NoSeedKey {
+                model: spec.model_label.clone(),
+            }
+            .into());
         }
         s
     } else {
@@ -453,8 +468,10 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
         let typed = serde_json::to_value(sim.model()).unwrap_or(Value::Null);
         for p in &paths {
             if let Err(e) = crate::model::path::get_number(&base, p) {
-                crate::model::path::get_number(&typed, p)
-                    .map_err(|_| Error::Usage(format!("parameter {p}: {e}")))?;
+                crate::model::path::get_number(&typed, p).map_err(|_| SweepError::Parameter {
+                    path: p.clone(),
+                    message: e.to_string(),
+                })?;
             }
         }
     }
@@ -495,8 +512,7 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
         if let Some(j) = opts.jobs {
             b = b.num_threads(j.max(1));
         }
-        b.build()
-            .map_err(|e| Error::Usage(format!("cannot start worker threads: {e}")))?
+        b.build().map_err(|e| SweepError::Threads(e.to_string()))?
     };
     let threads = pool.current_num_threads();
     let bar = progress_bar(opts.progress, cases.len() as u64, resumed as u64);
@@ -519,7 +535,7 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
             let e = run_case(spec, &base, &paths, &seed_paths, &channels, c);
             let appended = journal
                 .lock()
-                .map_err(|_| Error::Usage("journal lock poisoned".into()))
+                .map_err(|_| Error::from(SweepError::JournalPoisoned))
                 .and_then(|mut j| j.append(&e));
             match appended {
                 Ok(()) => {
@@ -586,12 +602,11 @@ fn lock_dir(out: &Path) -> Result<std::fs::File> {
         .map_err(|e| Error::io(&path, e))?;
     match f.try_lock() {
         Ok(()) => Ok(f),
-        Err(std::fs::TryLockError::WouldBlock) => Err(Error::Usage(format!(
-            "{}: another sweep is running into this directory (it holds {}): wait for it to \
-             finish, or give another --out",
-            out.display(),
-            path.display()
-        ))),
+        Err(std::fs::TryLockError::WouldBlock) => Err(SweepError::Busy {
+            out: out.to_path_buf(),
+            lock: path,
+        }
+        .into()),
         Err(std::fs::TryLockError::Error(e)) => Err(Error::io(&path, format!("cannot lock: {e}"))),
     }
 }

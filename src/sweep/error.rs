@@ -1,0 +1,100 @@
+//! The sweep layer's errors: its command-line arguments, case lists, journal and lock.
+
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// Everything a sweep can refuse before or while it runs (a case's own failure is recorded in
+/// the journal instead, as its error text).
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SweepError {
+    /// A malformed option value: `--param "speed=1:x:2": "x" is not a number`.
+    #[error("{option} \"{text}\": {message}")]
+    Option {
+        option: &'static str,
+        text: String,
+        message: String,
+    },
+    /// A bad line of a `--cases` list.
+    #[error("{file}: line {line}: {message}")]
+    ListLine {
+        file: String,
+        line: usize,
+        message: String,
+    },
+    #[error("{file}: empty case list")]
+    EmptyList { file: String },
+    #[error("{file}: no cases")]
+    NoCases { file: String },
+    #[error("give either --param ranges or a --cases list, not both")]
+    ParamsAndCases,
+    #[error("nothing to sweep: give --param <path>=<start>:<stop>:<step>, --cases <list.csv> or --seeds <N>")]
+    NothingToSweep,
+    #[error("give at least one --metric, e.g. max_abs(deck.midspan_acc)")]
+    NoMetric,
+    #[error("--seeds must be >= 1")]
+    NoSeeds,
+    #[error("the case list has a seed column: --seeds cannot be used with it")]
+    SeedColumnAndSeeds,
+    #[error("parameter {path} is given twice: each model value can be swept once")]
+    ParamTwice { path: String },
+    #[error("--base-seed {base} + --seeds {per}: the last seed overflows a 64-bit integer")]
+    SeedOverflow { base: u64, per: usize },
+    /// Counts as shown (in full when short, else in `{:e}` form).
+    #[error(
+        "the sweep has {points} grid points x {per} seeds = {total} cases: more \
+         than the limit of {max:e} cases per sweep (every case is held in \
+         memory and in the journal); split it into several sweeps, each with its \
+         own --out (e.g. sub-ranges of a --param, or --base-seed ranges)"
+    )]
+    TooManyCases {
+        points: String,
+        per: String,
+        total: String,
+        max: usize,
+    },
+    #[error("{model}: seeds were asked for, but no roughness entry has a \"seed\" key")]
+    NoSeedKey { model: String },
+    /// A swept path that is not a numeric model value.
+    #[error("parameter {path}: {message}")]
+    Parameter { path: String, message: String },
+    /// The model with the sweep's settings (outputs cut to the metric channels) cannot be made.
+    #[error("{0}")]
+    CaseModel(String),
+    #[error("cannot start worker threads: {0}")]
+    Threads(String),
+    #[error("journal lock poisoned")]
+    JournalPoisoned,
+    #[error("{0}: cannot serialize a journal line")]
+    JournalLine(String),
+    #[error("{} belongs to a different sweep (the model, parameters, seeds or metrics changed): use another --out directory, or delete the journal to start afresh", .journal.display())]
+    ForeignJournal { journal: PathBuf },
+    #[error(
+        "{}: another sweep is running into this directory (it holds {}): wait for it to \
+         finish, or give another --out",
+        .out.display(),
+        .lock.display()
+    )]
+    Busy { out: PathBuf, lock: PathBuf },
+}
+
+/// A metric that cannot be evaluated on a case's samples (recorded as the case's error).
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum MetricError {
+    #[error("no samples")]
+    NoSamples,
+    #[error("fewer than two samples")]
+    TooFewSamples,
+    #[error("cannot tell the axis of \"{0}\" (want an x, y or z acceleration)")]
+    UnknownAxis(String),
+    #[error("unknown function {0}")]
+    UnknownFunction(String),
+    /// The ride-comfort computation refused the signal.
+    #[error("{0}")]
+    Comfort(String),
+    /// Which metric failed: `max_abs(deck.midspan_acc): no samples`.
+    #[error("{metric}: {source}")]
+    In {
+        metric: String,
+        source: Box<MetricError>,
+    },
+}
