@@ -827,10 +827,7 @@ fn results_units(
 ) -> Result<(guideway::units::UnitSystem, Option<String>)> {
     use guideway::units::UnitSystem;
     let given = given
-        .map(|u| {
-            UnitSystem::parse(u)
-                .ok_or_else(|| CliError::Units(u.to_string()))
-        })
+        .map(|u| UnitSystem::parse(u).ok_or_else(|| CliError::Units(u.to_string())))
         .transpose()?;
     let meta = guideway::output::meta::read_meta(results)?;
     let side = guideway::output::meta::sidecar_path(results);
@@ -1027,9 +1024,8 @@ fn plot_runs(results: &[PathBuf], channels: &[String], out: &Path, o: PlotLabels
 
 /// `X=Y` -> (X, Y), for the `ssp` options.
 fn split_eq<'a>(s: &'a str, what: &str) -> Result<(&'a str, &'a str)> {
-    s.split_once('=')
-        .ok_or_else(|| CliError::ExpectedPair {
-            option: what.to_string(),
-            text: s.to_string(),
-        })
+    s.split_once('=').ok_or_else(|| CliError::ExpectedPair {
+        option: what.to_string(),
+        text: s.to_string(),
+    })
 }

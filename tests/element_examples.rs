@@ -9,8 +9,9 @@ use std::f64::consts::PI;
 const G: f64 = 9.80665;
 
 /// `guideway simulate examples/elements/<name>.json`: time and the named columns of results.csv.
-fn run(name: &str, cols: &[&str]) -> (Vec<f64>, Vec<Vec<f64>>) {
-    let out = tmp(name);
+/// `who` names the output folder apart from other tests' runs of the same example.
+fn run(name: &str, who: &str, cols: &[&str]) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let out = tmp(&format!("{name}-{who}"));
     let model = root()
         .join("examples/elements")
         .join(format!("{name}.json"));
@@ -66,7 +67,7 @@ fn every_registered_element_type_has_an_example_that_uses_it_and_runs() {
             .iter()
             .any(|e| e["type"] == *ty);
         assert!(uses, "{} has no element of type {ty}", p.display());
-        let (t, _) = run(ty, &[]);
+        let (t, _) = run(ty, "registry", &[]);
         assert!(t.len() > 1, "{ty}");
     }
 }
@@ -74,7 +75,7 @@ fn every_registered_element_type_has_an_example_that_uses_it_and_runs() {
 #[test]
 fn mass_example_flies_the_free_fall_parabola_and_spins_at_a_constant_rate() {
     // z = v0 t - g t^2 / 2, ry = w0 t: RK4 integrates a constant acceleration exactly.
-    let (t, c) = run("mass", &["body.z", "body.z.vel", "body.ry"]);
+    let (t, c) = run("mass", "closed_form", &["body.z", "body.z.vel", "body.ry"]);
     assert!(max_err(&t, &c[0], |t| 4.0 * t - G * t * t / 2.0) < 1e-12);
     assert!(max_err(&t, &c[1], |t| 4.0 - G * t) < 1e-12);
     assert!(max_err(&t, &c[2], |t| 2.5 * t) < 1e-12);
@@ -86,7 +87,7 @@ fn spring_example_oscillates_at_sqrt_k_over_m() {
     // ~ w t (w h)^4 / 120 = 2e-10 relative after 1 s.
     let (m, k, z0) = (250.0, 40000.0, 0.05);
     let w = f64::sqrt(k / m);
-    let (t, c) = run("spring", &["body.z", "coil.force"]);
+    let (t, c) = run("spring", "closed_form", &["body.z", "coil.force"]);
     assert!(t.len() == 1001 && (t[1000] - 1.0).abs() < 1e-12);
     assert!(max_err(&t, &c[0], |t| z0 * (w * t).cos()) < 1e-8 * z0);
     assert!(max_err(&t, &c[1], |t| k * z0 * (w * t).cos()) < 1e-8 * k * z0);
@@ -104,7 +105,7 @@ fn damper_example_decays_with_the_closed_form_damped_response() {
     let wd = w * s;
     let z = |t: f64| z0 * (-zeta * w * t).exp() * ((wd * t).cos() + zeta / s * (wd * t).sin());
     let zd = |t: f64| -z0 * w / s * (-zeta * w * t).exp() * (wd * t).sin();
-    let (t, col) = run("damper", &["body.z", "shock.force"]);
+    let (t, col) = run("damper", "closed_form", &["body.z", "shock.force"]);
     assert!(max_err(&t, &col[0], z) < 1e-8 * z0);
     assert!(max_err(&t, &col[1], |t| c * zd(t)) < 1e-8 * c * z0 * w);
     // Log decrement: the release (t = 0) and the next peak (t = Td) are both maxima, and
@@ -131,7 +132,11 @@ fn span_example_vibrates_in_its_modes_at_n_pi_over_l_squared_sqrt_ei_over_m() {
     let w = |n: f64| (n * PI / l).powi(2) * f64::sqrt(ei / mpl);
     let q1 = |t: f64| 0.01 * (w(1.0) * t).cos();
     let q3 = |t: f64| 0.002 * (w(3.0) * t).cos();
-    let (t, c) = run("span", &["deck_span.midspan", "deck.q1", "deck.q3"]);
+    let (t, c) = run(
+        "span",
+        "closed_form",
+        &["deck_span.midspan", "deck.q1", "deck.q3"],
+    );
     assert!(max_err(&t, &c[1], q1) < 1e-8);
     assert!(max_err(&t, &c[2], q3) < 1e-6);
     assert!(max_err(&t, &c[0], |t| q1(t) - q3(t)) < 1e-6);
