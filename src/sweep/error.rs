@@ -98,3 +98,84 @@ pub enum MetricError {
         source: Box<MetricError>,
     },
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::Error;
+    use crate::sweep::{CaseSource, Metric, ParamSpec, Seeds};
+
+    #[test]
+    fn sweep_refusals_are_typed_and_read_as_before() {
+        // The variant is what a caller matches; the text is what users saw before the types.
+        let e = ParamSpec::parse("options.speed=10:5:1").unwrap_err();
+        assert!(
+            matches!(
+                &e,
+                Error::Sweep(SweepError::Option {
+                    option: "--param",
+                    ..
+                })
+            ),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "--param \"options.speed=10:5:1\": stop 5 is below start 10"
+        );
+        let e = Metric::parse("peak(x)").unwrap_err();
+        assert!(matches!(
+            &e,
+            Error::Sweep(SweepError::Option {
+                option: "--metric",
+                ..
+            })
+        ));
+        let e = CaseSource::read_list("# only a comment\n", "list.csv").unwrap_err();
+        assert_eq!(
+            e,
+            Error::Sweep(SweepError::EmptyList {
+                file: "list.csv".into()
+            })
+        );
+        assert_eq!(e.to_string(), "list.csv: empty case list");
+        let e = CaseSource::read_list("a,b\n1,x\n", "list.csv").unwrap_err();
+        assert!(
+            matches!(&e, Error::Sweep(SweepError::ListLine { line: 2, .. })),
+            "{e:?}"
+        );
+        let grid = CaseSource::Grid(vec![ParamSpec::parse("a=1,2").unwrap()]);
+        let e = grid.count(Some(Seeds { count: 0, base: 1 })).unwrap_err();
+        assert_eq!(e, Error::Sweep(SweepError::NoSeeds));
+        assert_eq!(e.to_string(), "--seeds must be >= 1");
+        let e = grid
+            .cases(Some(Seeds {
+                count: 2,
+                base: u64::MAX,
+            }))
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "--base-seed {} + --seeds 2: the last seed overflows a 64-bit integer",
+                u64::MAX
+            )
+        );
+    }
+
+    #[test]
+    fn metric_failures_are_typed_and_name_the_metric() {
+        let m = Metric::parse("aw(deck.q1)").unwrap();
+        let e = m.eval(&[0.0, 1.0], &[0.0, 1.0]).unwrap_err();
+        assert!(
+            matches!(&e, MetricError::In { source, .. } if matches!(**source, MetricError::UnknownAxis(_))),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "aw(deck.q1): cannot tell the axis of \"deck.q1\" (want an x, y or z acceleration)"
+        );
+        let e = Metric::parse("max(x)").unwrap().eval(&[], &[]).unwrap_err();
+        assert_eq!(e.to_string(), "max(x): no samples");
+    }
+}

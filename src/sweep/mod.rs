@@ -448,33 +448,12 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
     let cases = spec.cases.cases(spec.seeds)?;
     let paths = spec.cases.paths();
     let base = parse_model(spec)?;
-    let seed_paths = if spec.seeds.is_some() || cases.iter().any(|c| c.seed.is_some()) {
-        let s = seed_paths(&base);
-        if s.is_empty() {
-            return Err(SweepError::NoSeedKey {
-                model: spec.model_label.clone(),
-            }
-            .into());
-        }
-        s
-    } else {
-        Vec::new()
-    };
+    let seed_paths = swept_seed_paths(spec, &base, &cases)?;
     let channels = metric_channels(spec);
     // Fail fast on what would fail every case: a broken model, an unknown channel, a path that
     // is not a numeric model value.
     let sim = probe_simulation(spec, &base, &channels)?;
-    {
-        let typed = serde_json::to_value(sim.model()).unwrap_or(Value::Null);
-        for p in &paths {
-            if let Err(e) = crate::model::path::get_number(&base, p) {
-                crate::model::path::get_number(&typed, p).map_err(|_| SweepError::Parameter {
-                    path: p.clone(),
-                    message: e.to_string(),
-                })?;
-            }
-        }
-    }
+    check_paths(&sim, &base, &paths)?;
     std::fs::create_dir_all(&spec.out).map_err(|e| {
         Error::io(
             &spec.out,
@@ -487,76 +466,17 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
     let fingerprint = spec.fingerprint_with(&cases, &sim.data_files());
     let (journal, done) =
         journal::Journal::open(&spec.out.join("journal.jsonl"), &fingerprint, cases.len())?;
-    for (id, e) in &done {
-        let c = &cases[*id];
-        let same = e.params.len() == c.values.len()
-            && e.params
-                .iter()
-                .zip(&c.values)
-                .all(|(a, b)| a.to_bits() == b.to_bits())
-            && e.seed == c.seed;
-        if !same {
-            return Err(Error::io(
-                spec.out.join("journal.jsonl"),
-                format!(
-                    "case {id} in the journal has other parameters than this sweep's case {id}"
-                ),
-            ));
-        }
-    }
+    check_resumed(spec, &cases, &done)?;
     let resumed = done.len();
     let todo: Vec<&Case> = cases.iter().filter(|c| !done.contains_key(&c.id)).collect();
-
-    let pool = {
-        let mut b = rayon::ThreadPoolBuilder::new();
-        if let Some(j) = opts.jobs {
-            b = b.num_threads(j.max(1));
-        }
-        b.build().map_err(|e| SweepError::Threads(e.to_string()))?
+    let job = CaseJob {
+        spec,
+        base: &base,
+        paths: &paths,
+        seed_paths: &seed_paths,
+        channels: &channels,
     };
-    let threads = pool.current_num_threads();
-    let bar = progress_bar(opts.progress, cases.len() as u64, resumed as u64);
-    let journal = Mutex::new(journal);
-    let results = Mutex::new(Vec::<Entry>::new());
-    let first_error = Mutex::new(None::<Error>);
-    let started_cases = AtomicUsize::new(0);
-    pool.install(|| {
-        use rayon::prelude::*;
-        todo.par_iter().for_each(|c| {
-            if opts
-                .stop_after
-                .is_some_and(|k| started_cases.fetch_add(1, Ordering::SeqCst) >= k)
-            {
-                return;
-            }
-            if first_error.lock().map(|e| e.is_some()).unwrap_or(true) {
-                return; // the journal cannot be written: stop starting cases
-            }
-            let e = run_case(spec, &base, &paths, &seed_paths, &channels, c);
-            let appended = journal
-                .lock()
-                .map_err(|_| Error::from(SweepError::JournalPoisoned))
-                .and_then(|mut j| j.append(&e));
-            match appended {
-                Ok(()) => {
-                    if let Ok(mut r) = results.lock() {
-                        r.push(e);
-                    }
-                    bar.inc(1);
-                }
-                Err(err) => {
-                    if let Ok(mut f) = first_error.lock() {
-                        f.get_or_insert(err);
-                    }
-                }
-            }
-        });
-    });
-    bar.finish_and_clear();
-    if let Some(e) = first_error.into_inner().ok().flatten() {
-        return Err(e);
-    }
-    let new = results.into_inner().unwrap_or_default();
+    let (new, threads) = run_cases(&job, opts, &todo, journal, (cases.len(), resumed))?;
     let mut ran: Vec<usize> = new.iter().map(|e| e.case).collect();
     ran.sort_unstable();
     let mut all = done;
@@ -585,6 +505,139 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
     let entries: Vec<&Entry> = all.values().collect();
     rep.files = report::write_all(spec, &cases, &entries, &rep)?;
     Ok(rep)
+}
+
+/// The model's seed keys when the sweep sets seeds (refused when it has none), else none.
+fn swept_seed_paths(spec: &SweepSpec, base: &Value, cases: &[Case]) -> Result<Vec<String>> {
+    if spec.seeds.is_none() && !cases.iter().any(|c| c.seed.is_some()) {
+        return Ok(Vec::new());
+    }
+    let s = seed_paths(base);
+    if s.is_empty() {
+        return Err(SweepError::NoSeedKey {
+            model: spec.model_label.clone(),
+        }
+        .into());
+    }
+    Ok(s)
+}
+
+/// Every swept path is a numeric value of the model as written or as loaded (defaults filled).
+fn check_paths(sim: &Simulation, base: &Value, paths: &[String]) -> Result<()> {
+    let typed = serde_json::to_value(sim.model()).unwrap_or(Value::Null);
+    for p in paths {
+        if let Err(e) = crate::model::path::get_number(base, p) {
+            crate::model::path::get_number(&typed, p).map_err(|_| SweepError::Parameter {
+                path: p.clone(),
+                message: e.to_string(),
+            })?;
+        }
+    }
+    Ok(())
+}
+
+/// The journal's cases are this sweep's: same values (to the bit) and seed under each id.
+fn check_resumed(
+    spec: &SweepSpec,
+    cases: &[Case],
+    done: &std::collections::BTreeMap<usize, Entry>,
+) -> Result<()> {
+    for (id, e) in done {
+        let c = &cases[*id];
+        let same = e.params.len() == c.values.len()
+            && e.params
+                .iter()
+                .zip(&c.values)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+            && e.seed == c.seed;
+        if !same {
+            return Err(Error::io(
+                spec.out.join("journal.jsonl"),
+                format!(
+                    "case {id} in the journal has other parameters than this sweep's case {id}"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// What every case of one sweep is built from.
+struct CaseJob<'a> {
+    spec: &'a SweepSpec,
+    base: &'a Value,
+    paths: &'a [String],
+    seed_paths: &'a [String],
+    channels: &'a [String],
+}
+
+/// Run `todo` on the thread pool, appending each entry to the journal as it finishes; the
+/// first journal failure stops new cases and is returned. `(total, resumed)` sizes the
+/// progress bar. Returns the new entries and the number of threads.
+fn run_cases(
+    job: &CaseJob,
+    opts: &SweepOptions,
+    todo: &[&Case],
+    journal: journal::Journal,
+    (total, resumed): (usize, usize),
+) -> Result<(Vec<Entry>, usize)> {
+    let pool = {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(j) = opts.jobs {
+            b = b.num_threads(j.max(1));
+        }
+        b.build().map_err(|e| SweepError::Threads(e.to_string()))?
+    };
+    let threads = pool.current_num_threads();
+    let bar = progress_bar(opts.progress, total as u64, resumed as u64);
+    let journal = Mutex::new(journal);
+    let results = Mutex::new(Vec::<Entry>::new());
+    let first_error = Mutex::new(None::<Error>);
+    let started_cases = AtomicUsize::new(0);
+    pool.install(|| {
+        use rayon::prelude::*;
+        todo.par_iter().for_each(|c| {
+            if opts
+                .stop_after
+                .is_some_and(|k| started_cases.fetch_add(1, Ordering::SeqCst) >= k)
+            {
+                return;
+            }
+            if first_error.lock().map(|e| e.is_some()).unwrap_or(true) {
+                return; // the journal cannot be written: stop starting cases
+            }
+            let e = run_case(
+                job.spec,
+                job.base,
+                job.paths,
+                job.seed_paths,
+                job.channels,
+                c,
+            );
+            let appended = journal
+                .lock()
+                .map_err(|_| Error::from(SweepError::JournalPoisoned))
+                .and_then(|mut j| j.append(&e));
+            match appended {
+                Ok(()) => {
+                    if let Ok(mut r) = results.lock() {
+                        r.push(e);
+                    }
+                    bar.inc(1);
+                }
+                Err(err) => {
+                    if let Ok(mut f) = first_error.lock() {
+                        f.get_or_insert(err);
+                    }
+                }
+            }
+        });
+    });
+    bar.finish_and_clear();
+    if let Some(e) = first_error.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    Ok((results.into_inner().unwrap_or_default(), threads))
 }
 
 /// The lock file of an output directory; the Dask runner takes the same one.
