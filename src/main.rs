@@ -377,7 +377,7 @@ fn run(cli: Cli) -> Result<()> {
 
 /// `guideway check`: load and validate, print the model's size.
 fn check(model: &Path) -> Result<()> {
-    let sim = Simulation::from_file(&model)?;
+    let sim = Simulation::from_file(model)?;
     for w in sim.warnings() {
         warn(format_args!("warning: {w}"));
     }
@@ -896,21 +896,9 @@ struct PlotLabels {
     difference: bool,
 }
 
-/// `guideway plot`.
-fn plot_runs(results: &[PathBuf], channels: &[String], out: &Path, o: PlotLabels) -> Result<()> {
-    let PlotLabels {
-        title,
-        y_label,
-        relative,
-        difference,
-    } = o;
-    use guideway::output::plot::{plot_panels, Panel, Series};
-    if results.is_empty() {
-        return Err(CliError::NothingToPlot);
-    }
-    if difference && results.len() < 2 {
-        return Err(CliError::DifferenceOfOne);
-    }
+/// Read each results.csv, and the units of `channels` its results.meta.json records (each
+/// unit once, in first-seen order).
+fn read_runs(results: &[PathBuf], channels: &[String]) -> Result<(Vec<Recording>, Vec<String>)> {
     let mut recs = Vec::new();
     let mut units: Vec<String> = Vec::new();
     for r in results {
@@ -927,6 +915,25 @@ fn plot_runs(results: &[PathBuf], channels: &[String], out: &Path, o: PlotLabels
         }
         recs.push(rec);
     }
+    Ok((recs, units))
+}
+
+/// `guideway plot`.
+fn plot_runs(results: &[PathBuf], channels: &[String], out: &Path, o: PlotLabels) -> Result<()> {
+    let PlotLabels {
+        title,
+        y_label,
+        relative,
+        difference,
+    } = o;
+    use guideway::output::plot::{plot_panels, Panel, Series};
+    if results.is_empty() {
+        return Err(CliError::NothingToPlot);
+    }
+    if difference && results.len() < 2 {
+        return Err(CliError::DifferenceOfOne);
+    }
+    let (recs, units) = read_runs(results, channels)?;
     let names = run_names(results);
     let several = recs.len() > 1;
     let mut series = Vec::new();
