@@ -69,74 +69,8 @@ pub fn write_plots(spec: &SweepSpec, cases: &[Case], entries: &[&Entry]) -> Resu
         .unwrap_or_else(|| paths.first().cloned().unwrap_or_default());
     let multi_seed = spec.seeds.is_some_and(|s| s.count > 1);
     for (k, m) in spec.metrics.iter().enumerate() {
-        // Group by the values of the other parameters; within a group, by x.
-        let mut groups: BTreeMap<Vec<u64>, Group> = BTreeMap::new();
-        let mut env: BTreeMap<u64, f64> = BTreeMap::new();
-        for e in entries {
-            let Some(y) = e.metrics.get(k).copied().flatten() else {
-                continue;
-            };
-            // Seeds alone (no parameter): one point at x = 0, the histograms tell the story.
-            let x = e.params.first().map_or(0.0, |p| p * scale);
-            let others = e.params.get(1..).unwrap_or_default();
-            let key: Vec<u64> = others.iter().map(|v| v.to_bits()).collect();
-            let g = groups
-                .entry(key)
-                .or_insert_with(|| (others.to_vec(), BTreeMap::new()));
-            g.1.entry(ordered(x)).or_default().push(y);
-            let slot = env.entry(ordered(x)).or_insert(f64::NEG_INFINITY);
-            *slot = slot.max(y);
-        }
-        let mut lines = Vec::new();
-        let several = groups.len() > 1 || multi_seed;
-        if groups.len() <= MAX_SERIES {
-            for (i, (_, (others, byx))) in groups.iter().enumerate() {
-                let mut label: Vec<String> = paths
-                    .get(1..)
-                    .unwrap_or_default()
-                    .iter()
-                    .zip(others)
-                    .map(|(p, v)| format!("{} = {v}", short(p)))
-                    .collect();
-                if multi_seed {
-                    label.push("P50 over seeds".into());
-                }
-                let pts = byx
-                    .iter()
-                    .map(|(x, ys)| {
-                        let mut ys = ys.clone();
-                        ys.sort_by(f64::total_cmp);
-                        (unordered(*x), percentile(&ys, 50.0))
-                    })
-                    .collect();
-                let label = if label.is_empty() {
-                    m.text.clone()
-                } else {
-                    label.join(", ")
-                };
-                lines.push(Line {
-                    label,
-                    pts,
-                    color: PALETTE[i % PALETTE.len()],
-                    width: 2,
-                });
-            }
-        }
-        if several {
-            let what = if multi_seed && groups.len() > 1 {
-                "envelope (max over parameters and seeds)"
-            } else if multi_seed {
-                "max over seeds"
-            } else {
-                "envelope (max)"
-            };
-            lines.push(Line {
-                label: what.into(),
-                pts: env.iter().map(|(x, y)| (unordered(*x), *y)).collect(),
-                color: BLACK,
-                width: 3,
-            });
-        }
+        let (groups, env) = group_by_others(entries, k, scale);
+        let lines = metric_lines(m, &paths, &groups, &env, multi_seed);
         let limits: Vec<f64> = spec
             .plot
             .limits
@@ -166,42 +100,145 @@ pub fn write_plots(spec: &SweepSpec, cases: &[Case], entries: &[&Entry]) -> Resu
             &spec.plot.marks,
         )?;
         files.push(path);
-
         if multi_seed {
-            let npoints = cases.last().map_or(0, |c| c.point + 1);
-            for p in 0..npoints.min(MAX_HISTOGRAMS) {
-                let ys: Vec<f64> = entries
-                    .iter()
-                    .filter(|e| cases[e.case].point == p)
-                    .filter_map(|e| e.metrics.get(k).copied().flatten())
-                    .collect();
-                if ys.is_empty() {
-                    continue;
-                }
-                let at: Vec<String> = cases
-                    .iter()
-                    .find(|c| c.point == p)
-                    .map(|c| {
-                        paths
-                            .iter()
-                            .zip(&c.values)
-                            .map(|(a, v)| format!("{} = {v}", short(a)))
-                            .collect()
-                    })
-                    .unwrap_or_default();
-                let path = spec
-                    .out
-                    .join(format!("hist{}_{}_point{p}.svg", k + 1, slug(&m.text)));
-                draw_histogram(
-                    &path,
-                    &format!("{} at {}", m.text, at.join(", ")),
-                    &m.text,
-                    &ys,
-                    &limits,
-                )?;
-                files.push(path);
-            }
+            files.extend(histograms(spec, cases, entries, k, &limits)?);
         }
+    }
+    Ok(files)
+}
+
+/// Metric `k`'s values grouped by the values of the other parameters (key: their bits) and,
+/// within a group, by plotted x; and the envelope (max over everything) at each x.
+fn group_by_others(
+    entries: &[&Entry],
+    k: usize,
+    scale: f64,
+) -> (BTreeMap<Vec<u64>, Group>, BTreeMap<u64, f64>) {
+    let mut groups: BTreeMap<Vec<u64>, Group> = BTreeMap::new();
+    let mut env: BTreeMap<u64, f64> = BTreeMap::new();
+    for e in entries {
+        let Some(y) = e.metrics.get(k).copied().flatten() else {
+            continue;
+        };
+        // Seeds alone (no parameter): one point at x = 0, the histograms tell the story.
+        let x = e.params.first().map_or(0.0, |p| p * scale);
+        let others = e.params.get(1..).unwrap_or_default();
+        let key: Vec<u64> = others.iter().map(|v| v.to_bits()).collect();
+        let g = groups
+            .entry(key)
+            .or_insert_with(|| (others.to_vec(), BTreeMap::new()));
+        g.1.entry(ordered(x)).or_default().push(y);
+        let slot = env.entry(ordered(x)).or_insert(f64::NEG_INFINITY);
+        *slot = slot.max(y);
+    }
+    (groups, env)
+}
+
+/// One line per group (the median over seeds), at most [`MAX_SERIES`], then the envelope when
+/// there is more than one line's worth.
+fn metric_lines(
+    m: &super::metric::Metric,
+    paths: &[String],
+    groups: &BTreeMap<Vec<u64>, Group>,
+    env: &BTreeMap<u64, f64>,
+    multi_seed: bool,
+) -> Vec<Line> {
+    let mut lines = Vec::new();
+    let several = groups.len() > 1 || multi_seed;
+    if groups.len() <= MAX_SERIES {
+        for (i, (_, (others, byx))) in groups.iter().enumerate() {
+            let mut label: Vec<String> = paths
+                .get(1..)
+                .unwrap_or_default()
+                .iter()
+                .zip(others)
+                .map(|(p, v)| format!("{} = {v}", short(p)))
+                .collect();
+            if multi_seed {
+                label.push("P50 over seeds".into());
+            }
+            let pts = byx
+                .iter()
+                .map(|(x, ys)| {
+                    let mut ys = ys.clone();
+                    ys.sort_by(f64::total_cmp);
+                    (unordered(*x), percentile(&ys, 50.0))
+                })
+                .collect();
+            let label = if label.is_empty() {
+                m.text.clone()
+            } else {
+                label.join(", ")
+            };
+            lines.push(Line {
+                label,
+                pts,
+                color: PALETTE[i % PALETTE.len()],
+                width: 2,
+            });
+        }
+    }
+    if several {
+        let what = if multi_seed && groups.len() > 1 {
+            "envelope (max over parameters and seeds)"
+        } else if multi_seed {
+            "max over seeds"
+        } else {
+            "envelope (max)"
+        };
+        lines.push(Line {
+            label: what.into(),
+            pts: env.iter().map(|(x, y)| (unordered(*x), *y)).collect(),
+            color: BLACK,
+            width: 3,
+        });
+    }
+    lines
+}
+
+/// Metric `k`'s histogram over seeds at each grid point (the first [`MAX_HISTOGRAMS`]).
+fn histograms(
+    spec: &SweepSpec,
+    cases: &[Case],
+    entries: &[&Entry],
+    k: usize,
+    limits: &[f64],
+) -> Result<Vec<PathBuf>> {
+    let m = &spec.metrics[k];
+    let paths = spec.cases.paths();
+    let mut files = Vec::new();
+    let npoints = cases.last().map_or(0, |c| c.point + 1);
+    for p in 0..npoints.min(MAX_HISTOGRAMS) {
+        let ys: Vec<f64> = entries
+            .iter()
+            .filter(|e| cases[e.case].point == p)
+            .filter_map(|e| e.metrics.get(k).copied().flatten())
+            .collect();
+        if ys.is_empty() {
+            continue;
+        }
+        let at: Vec<String> = cases
+            .iter()
+            .find(|c| c.point == p)
+            .map(|c| {
+                paths
+                    .iter()
+                    .zip(&c.values)
+                    .map(|(a, v)| format!("{} = {v}", short(a)))
+                    .collect()
+            })
+            .unwrap_or_default();
+        let path = spec
+            .out
+            .join(format!("hist{}_{}_point{p}.svg", k + 1, slug(&m.text)));
+        draw_histogram(
+            &path,
+            &format!("{} at {}", m.text, at.join(", ")),
+            &m.text,
+            &ys,
+            limits,
+        )?;
+        files.push(path);
     }
     Ok(files)
 }
