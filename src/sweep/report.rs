@@ -158,54 +158,7 @@ pub fn summary(spec: &SweepSpec, cases: &[Case], entries: &[&Entry], rep: &Sweep
             );
         }
         if spec.seeds.is_some_and(|x| x.count > 1) {
-            let _ = writeln!(
-                s,
-                "  per grid point over seeds (percentiles linear between order statistics):"
-            );
-            let _ = writeln!(
-                s,
-                "  {:>6} {:>5} {:>13} {:>13} {:>13} {:>13} {:>13} {:>13} {:>13}  parameters",
-                "point", "n", "mean", "std", "P50", "P90", "P99", "min", "max"
-            );
-            let npoints = cases.last().map_or(0, |c| c.point + 1);
-            for p in 0..npoints {
-                let mut xs: Vec<f64> = vals
-                    .iter()
-                    .filter(|(e, _)| cases[e.case].point == p)
-                    .map(|x| x.1)
-                    .collect();
-                if xs.is_empty() {
-                    continue;
-                }
-                xs.sort_by(f64::total_cmp);
-                let n = xs.len() as f64;
-                let mean = xs.iter().sum::<f64>() / n;
-                let std = if xs.len() > 1 {
-                    (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-                } else {
-                    0.0
-                };
-                let c = cases.iter().find(|c| c.point == p).map(|c| {
-                    spec.cases
-                        .paths()
-                        .iter()
-                        .zip(&c.values)
-                        .map(|(a, v)| format!("{a} = {v}"))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                });
-                let _ = writeln!(
-                    s,
-                    "  {p:>6} {:>5} {mean:>13.5e} {std:>13.5e} {:>13.5e} {:>13.5e} {:>13.5e} {:>13.5e} {:>13.5e}  {}",
-                    xs.len(),
-                    percentile(&xs, 50.0),
-                    percentile(&xs, 90.0),
-                    percentile(&xs, 99.0),
-                    xs[0],
-                    xs[xs.len() - 1],
-                    c.unwrap_or_default()
-                );
-            }
+            seed_table(&mut s, spec, cases, &vals);
         }
     }
     let failed: Vec<&&Entry> = entries.iter().filter(|e| e.error.is_some()).collect();
@@ -222,6 +175,58 @@ pub fn summary(spec: &SweepSpec, cases: &[Case], entries: &[&Entry], rep: &Sweep
         }
     }
     s
+}
+
+/// The distribution over seeds of one metric's values at each grid point (Monte Carlo runs).
+fn seed_table(s: &mut String, spec: &SweepSpec, cases: &[Case], vals: &[(&Entry, f64)]) {
+    let _ = writeln!(
+        s,
+        "  per grid point over seeds (percentiles linear between order statistics):"
+    );
+    let _ = writeln!(
+        s,
+        "  {:>6} {:>5} {:>13} {:>13} {:>13} {:>13} {:>13} {:>13} {:>13}  parameters",
+        "point", "n", "mean", "std", "P50", "P90", "P99", "min", "max"
+    );
+    let npoints = cases.last().map_or(0, |c| c.point + 1);
+    for p in 0..npoints {
+        let mut xs: Vec<f64> = vals
+            .iter()
+            .filter(|(e, _)| cases[e.case].point == p)
+            .map(|x| x.1)
+            .collect();
+        if xs.is_empty() {
+            continue;
+        }
+        xs.sort_by(f64::total_cmp);
+        let n = xs.len() as f64;
+        let mean = xs.iter().sum::<f64>() / n;
+        let std = if xs.len() > 1 {
+            (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+        } else {
+            0.0
+        };
+        let c = cases.iter().find(|c| c.point == p).map(|c| {
+            spec.cases
+                .paths()
+                .iter()
+                .zip(&c.values)
+                .map(|(a, v)| format!("{a} = {v}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        });
+        let _ = writeln!(
+                s,
+                "  {p:>6} {:>5} {mean:>13.5e} {std:>13.5e} {:>13.5e} {:>13.5e} {:>13.5e} {:>13.5e} {:>13.5e}  {}",
+                xs.len(),
+                percentile(&xs, 50.0),
+                percentile(&xs, 90.0),
+                percentile(&xs, 99.0),
+                xs[0],
+                xs[xs.len() - 1],
+                c.unwrap_or_default()
+            );
+    }
 }
 
 #[cfg(test)]
