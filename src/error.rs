@@ -171,6 +171,8 @@ impl Error {
             | Error::Metrics(_)
             | Error::Output(_)
             | Error::Export(_)
+            // As Error::Usage, which the sweep's refusals were.
+            | Error::Sweep(_)
             | Error::Usage(_) => Kind::Invalid,
             #[cfg(test)]
             Error::Mock(_) => Kind::Invalid,

@@ -509,7 +509,8 @@ fn metrics(
     outln!("# units of {}: {}", results.display(), system.name());
     out!(
         "{}",
-        guideway::metrics::metrics_report(&text, chans, None, weighting, to_m)?
+        guideway::metrics::metrics_report(&text, chans, None, weighting, to_m)
+            .map_err(Error::from)?
     );
     Ok(())
 }
