@@ -150,9 +150,8 @@ pub enum Error {
     Sim(#[from] crate::sim::SimError),
     #[error("{path}: {message}")]
     Io { path: PathBuf, message: String },
-    /// Untyped; going away as the layers that still use it get their own enum.
-    #[error("{0}")]
-    Usage(String),
+    #[error(transparent)]
+    Sweep(#[from] crate::sweep::SweepError),
 }
 
 impl Error {
@@ -175,7 +174,7 @@ impl Error {
             | Error::Export(_)
             | Error::Interface(_)
             | Error::Sim(_)
-            | Error::Usage(_) => Kind::Invalid,
+            | Error::Sweep(_) => Kind::Invalid,
             #[cfg(test)]
             Error::Mock(_) => Kind::Invalid,
             Error::Io { .. } => Kind::Io,

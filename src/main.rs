@@ -1,13 +1,44 @@
 //! `guideway`: simulate vehicle-guideway models, export them as FMI 2.0 Co-Simulation FMUs.
 
 use clap::{Parser, Subcommand};
-use guideway::error::{Error, Result};
+use guideway::error::Error;
 use guideway::output::csv::{write_atomic, write_csv_into, Recording};
 use guideway::output::write::{refuse_overwrite, write_into, TempFile};
 use guideway::Simulation;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+/// What the command line itself refuses; everything below it is a [`guideway::error::Error`].
+#[derive(Debug, thiserror::Error)]
+enum CliError {
+    #[error(transparent)]
+    Guideway(#[from] Error),
+    #[error("cannot write to standard output: {0}")]
+    Stdout(std::io::Error),
+    /// An `X=Y` option without its `=`.
+    #[error("--{option} \"{text}\": expected X=Y")]
+    ExpectedPair { option: String, text: String },
+    #[error("--param \"{text}\": {source}")]
+    ParamValue {
+        text: String,
+        source: std::num::ParseFloatError,
+    },
+    #[error("--weighting: Wk, Wd, Wc, We, Wj or Wf, got \"{0}\"")]
+    Weighting(String),
+    #[error("--units: SI or lbf-in-s, got \"{0}\"")]
+    Units(String),
+    #[error("{}: the unit system of the results is unknown (no {}): give --units SI or --units lbf-in-s", .results.display(), .sidecar.display())]
+    UnknownUnits { results: PathBuf, sidecar: PathBuf },
+    #[error("plot: give at least one results.csv")]
+    NothingToPlot,
+    #[error("plot --difference: give two or more results.csv files")]
+    DifferenceOfOne,
+    #[error("{0}")]
+    Json(String),
+}
+
+type Result<T, E = CliError> = std::result::Result<T, E>;
 
 /// Exit status when standard output is a closed pipe (`guideway schema | head -c1`): 141, what
 /// a program killed by SIGPIPE reports, so that `set -o pipefail` sees the same as with other
@@ -31,9 +62,7 @@ fn emit(args: std::fmt::Arguments) -> Result<()> {
             // Every file is complete by the time anything is printed: nothing to clean up.
             std::process::exit(EXIT_BROKEN_PIPE.into())
         }
-        Err(e) => Err(Error::Usage(format!(
-            "cannot write to standard output: {e}"
-        ))),
+        Err(e) => Err(CliError::Stdout(e)),
     }
 }
 
@@ -72,36 +101,8 @@ enum Cmd {
     /// Run a model over a grid of parameter values (or a list of cases, or N seeds each), in
     /// parallel, resumably: DIR/cases.csv, summary.txt, plots.
     Sweep {
-        model: PathBuf,
-        /// `<path>=<start>:<stop>:<step>` or `<path>=<v1>,<v2>,...` (repeat for a grid).
-        #[arg(long = "param")]
-        params: Vec<String>,
-        /// A CSV list of cases instead: a header of paths (and optionally `seed`), one row each.
-        #[arg(long)]
-        cases: Option<PathBuf>,
-        /// Seeds per grid point: every roughness with a `seed` key gets base_seed + k (alone, a
-        /// Monte Carlo run of the model as it is). At most 1e6 cases (points x seeds) per sweep.
-        #[arg(long)]
-        seeds: Option<usize>,
-        #[arg(long, default_value_t = 1)]
-        base_seed: u64,
-        /// `max_abs(<channel>)`, `max(...)`, `min(...)`, `rms(...)`, `mean(...)`, `final(...)`,
-        /// `aw(...)` (ISO 2631-1 weighted rms, m/s2), `wz(...)` (Sperling's ride index).
-        #[arg(long = "metric", required = true)]
-        metrics: Vec<String>,
-        /// `<metric>=<value>`: a limit line on that metric's plot, counted in the summary.
-        #[arg(long = "limit")]
-        limits: Vec<String>,
-        /// `<x>=<label>`: a vertical mark on the plots (in plotted x units).
-        #[arg(long = "mark")]
-        marks: Vec<String>,
-        /// Plotted x = first parameter * this (3.6 turns m/s into km/h).
-        #[arg(long)]
-        x_scale: Option<f64>,
-        #[arg(long)]
-        x_label: Option<String>,
-        #[arg(long, short, default_value = "sweep")]
-        out: PathBuf,
+        #[command(flatten)]
+        args: guideway::sweep::SweepArgs,
         /// Worker threads (default: one per core).
         #[arg(long)]
         jobs: Option<usize>,
@@ -227,7 +228,7 @@ fn write_dirs(cmd: &Cmd) -> Vec<PathBuf> {
             d.extend(save_state.as_deref().map(parent));
             d
         }
-        Cmd::Sweep { out, .. } => vec![out.clone()],
+        Cmd::Sweep { args, .. } => vec![args.out.clone()],
         Cmd::Export { out, .. } | Cmd::Ssp { out, .. } | Cmd::Plot { out, .. } => {
             vec![parent(out)]
         }
@@ -291,89 +292,13 @@ fn run(cli: Cli) -> Result<()> {
             quiet,
         } => simulate(&model, &out, save_state.as_deref(), quiet),
         Cmd::Sweep {
-            model,
-            params,
-            cases,
-            seeds,
-            base_seed,
-            metrics,
-            limits,
-            marks,
-            x_scale,
-            x_label,
-            out,
+            args,
             jobs,
             quiet,
             print_cases,
             print_fingerprint,
-        } => {
-            // The sweep's own files never replace what it reads.
-            for f in ["cases.csv", "summary.txt", "journal.jsonl"] {
-                refuse_overwrite(
-                    &out.join(f),
-                    std::iter::once(("the model", model.as_path()))
-                        .chain(cases.as_deref().map(|c| ("the --cases list", c))),
-                )?;
-            }
-            let args = guideway::sweep::SweepArgs {
-                model,
-                params,
-                cases,
-                seeds,
-                base_seed,
-                metrics,
-                limits,
-                marks,
-                x_scale,
-                x_label,
-                out,
-            };
-            let spec = guideway::sweep::SweepSpec::from_args(&args)?;
-            if print_fingerprint {
-                println!("{}", spec.fingerprint()?);
-                return Ok(());
-            }
-            if print_cases {
-                out!("{}", case_list(&spec)?);
-                return Ok(());
-            }
-            let rep = guideway::sweep::run_sweep(
-                &spec,
-                &guideway::sweep::SweepOptions {
-                    jobs,
-                    progress: !quiet,
-                    stop_after: None,
-                },
-            )?;
-            out!(
-                "{}",
-                std::fs::read_to_string(spec.out.join("summary.txt")).unwrap_or_default()
-            );
-            for f in &rep.files {
-                outln!("wrote {}", f.display());
-            }
-            Ok(())
-        }
-        Cmd::Check { model } => {
-            let sim = Simulation::from_file(&model)?;
-            for w in sim.warnings() {
-                warn(format_args!("warning: {w}"));
-            }
-            let s = sim.system();
-            outln!(
-                "{}: ok: \"{}\", {} nodes, {} DOFs ({} independent), {} elements, {} constraints, {} known events, {} output channels",
-                model.display(),
-                sim.title(),
-                sim.model().nodes.len(),
-                s.dofs.len(),
-                s.nfree(),
-                s.elements.len(),
-                sim.model().constraints.len(),
-                sim.events().len(),
-                sim.channels().len()
-            );
-            Ok(())
-        }
+        } => sweep(&args, jobs, quiet, print_cases, print_fingerprint),
+        Cmd::Check { model } => check(&model),
         Cmd::Export {
             model,
             out,
@@ -402,80 +327,14 @@ fn run(cli: Cli) -> Result<()> {
             stop_time,
             step_size,
             out,
-        } => {
-            use guideway::fmu::ssp;
-            let components = fmus
-                .iter()
-                .map(|f| {
-                    let (name, path) = match f.split_once('=') {
-                        Some((n, p)) => (n.to_string(), PathBuf::from(p)),
-                        None => {
-                            let p = PathBuf::from(f);
-                            let n = p
-                                .file_stem()
-                                .map(|s| s.to_string_lossy().into_owned())
-                                .unwrap_or_default();
-                            (n, p)
-                        }
-                    };
-                    ssp::SspComponent { name, fmu: path }
-                })
-                .collect();
-            let mut conns = Vec::new();
-            for c in &connections {
-                let (a, b) = split_eq(c, "connect")?;
-                let ((fc, fv), (tc, tv)) = (ssp::parse_endpoint(a)?, ssp::parse_endpoint(b)?);
-                conns.push(ssp::SspConnection {
-                    from_component: fc,
-                    from_variable: fv,
-                    to_component: tc,
-                    to_variable: tv,
-                });
-            }
-            let mut parameters = Vec::new();
-            for p in &params {
-                let (a, v) = split_eq(p, "param")?;
-                let (component, variable) = ssp::parse_endpoint(a)?;
-                let value = v
-                    .trim()
-                    .parse::<f64>()
-                    .map_err(|e| Error::Usage(format!("--param \"{p}\": {e}")))?;
-                parameters.push(ssp::SspParameter {
-                    component,
-                    variable,
-                    value,
-                });
-            }
-            let system = ssp::SspSystem {
-                name: name.unwrap_or_else(|| {
-                    out.file_stem()
-                        .map(|s| s.to_string_lossy().into_owned())
-                        .unwrap_or_else(|| "system".into())
-                }),
-                components,
-                connections: conns,
-                parameters,
-                experiment: stop_time.map(|t| (0.0, Some(t))),
-                step_size,
-            };
-            refuse_overwrite(
-                &out,
-                system
-                    .components
-                    .iter()
-                    .map(|c| ("one of its FMUs", c.fmu.as_path())),
-            )?;
-            let r = ssp::write_ssp(&system, &out)?;
-            outln!(
-                "{}: {} components, {} connectors, {} connections, {} parameter values",
-                r.path.display(),
-                r.components,
-                r.connectors,
-                r.connections,
-                r.parameters
-            );
-            Ok(())
-        }
+        } => ssp(
+            &fmus,
+            &connections,
+            &params,
+            name,
+            (stop_time, step_size),
+            &out,
+        ),
         Cmd::Info { fmu } => {
             out!("{}", guideway::fmu::info(&fmu)?);
             Ok(())
@@ -485,34 +344,7 @@ fn run(cli: Cli) -> Result<()> {
             channels,
             units,
             weighting,
-        } => {
-            let text = std::fs::read_to_string(&results).map_err(|e| Error::io(&results, e))?;
-            let (system, warning) = results_units(&results, units.as_deref())?;
-            if let Some(w) = warning {
-                warn(format_args!("warning: {w}"));
-            }
-            let to_m = guideway::units::unit_of(system, guideway::units::Quantity::Length).factor;
-            let weighting = weighting
-                .map(|w| {
-                    use guideway::metrics::weighting::Weighting::*;
-                    [Wk, Wd, Wc, We, Wj, Wf]
-                        .into_iter()
-                        .find(|k| k.name().eq_ignore_ascii_case(&w))
-                        .ok_or_else(|| {
-                            Error::Usage(format!(
-                                "--weighting: Wk, Wd, Wc, We, Wj or Wf, got \"{w}\""
-                            ))
-                        })
-                })
-                .transpose()?;
-            let chans = (!channels.is_empty()).then_some(channels.as_slice());
-            outln!("# units of {}: {}", results.display(), system.name());
-            out!(
-                "{}",
-                guideway::metrics::metrics_report(&text, chans, None, weighting, to_m)?
-            );
-            Ok(())
-        }
+        } => metrics(&results, &channels, units.as_deref(), weighting.as_deref()),
         Cmd::Plot {
             results,
             channels,
@@ -536,11 +368,194 @@ fn run(cli: Cli) -> Result<()> {
             outln!(
                 "{}",
                 serde_json::to_string_pretty(&guideway::elements::model_schema())
-                    .map_err(|e| Error::Usage(e.to_string()))?
+                    .map_err(|e| CliError::Json(e.to_string()))?
             );
             Ok(())
         }
     }
+}
+
+/// `guideway check`: load and validate, print the model's size.
+fn check(model: &Path) -> Result<()> {
+    let sim = Simulation::from_file(model)?;
+    for w in sim.warnings() {
+        warn(format_args!("warning: {w}"));
+    }
+    let s = sim.system();
+    outln!(
+        "{}: ok: \"{}\", {} nodes, {} DOFs ({} independent), {} elements, {} constraints, {} known events, {} output channels",
+        model.display(),
+        sim.title(),
+        sim.model().nodes.len(),
+        s.dofs.len(),
+        s.nfree(),
+        s.elements.len(),
+        sim.model().constraints.len(),
+        sim.events().len(),
+        sim.channels().len()
+    );
+    Ok(())
+}
+
+/// `guideway ssp`: an SSP system from FMUs, connections and parameter values.
+fn ssp(
+    fmus: &[String],
+    connections: &[String],
+    params: &[String],
+    name: Option<String>,
+    (stop_time, step_size): (Option<f64>, Option<f64>),
+    out: &Path,
+) -> Result<()> {
+    use guideway::fmu::ssp;
+    let components = fmus
+        .iter()
+        .map(|f| {
+            let (name, path) = match f.split_once('=') {
+                Some((n, p)) => (n.to_string(), PathBuf::from(p)),
+                None => {
+                    let p = PathBuf::from(f);
+                    let n = p
+                        .file_stem()
+                        .map(|s| s.to_string_lossy().into_owned())
+                        .unwrap_or_default();
+                    (n, p)
+                }
+            };
+            ssp::SspComponent { name, fmu: path }
+        })
+        .collect();
+    let mut conns = Vec::new();
+    for c in connections {
+        let (a, b) = split_eq(c, "connect")?;
+        let ((fc, fv), (tc, tv)) = (ssp::parse_endpoint(a)?, ssp::parse_endpoint(b)?);
+        conns.push(ssp::SspConnection {
+            from_component: fc,
+            from_variable: fv,
+            to_component: tc,
+            to_variable: tv,
+        });
+    }
+    let mut parameters = Vec::new();
+    for p in params {
+        let (a, v) = split_eq(p, "param")?;
+        let (component, variable) = ssp::parse_endpoint(a)?;
+        let value = v
+            .trim()
+            .parse::<f64>()
+            .map_err(|source| CliError::ParamValue {
+                text: p.clone(),
+                source,
+            })?;
+        parameters.push(ssp::SspParameter {
+            component,
+            variable,
+            value,
+        });
+    }
+    let system = ssp::SspSystem {
+        name: name.unwrap_or_else(|| {
+            out.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "system".into())
+        }),
+        components,
+        connections: conns,
+        parameters,
+        experiment: stop_time.map(|t| (0.0, Some(t))),
+        step_size,
+    };
+    refuse_overwrite(
+        out,
+        system
+            .components
+            .iter()
+            .map(|c| ("one of its FMUs", c.fmu.as_path())),
+    )?;
+    let r = ssp::write_ssp(&system, out)?;
+    outln!(
+        "{}: {} components, {} connectors, {} connections, {} parameter values",
+        r.path.display(),
+        r.components,
+        r.connectors,
+        r.connections,
+        r.parameters
+    );
+    Ok(())
+}
+
+/// `guideway metrics`: ride-comfort metrics of a results.csv.
+fn metrics(
+    results: &Path,
+    channels: &[String],
+    units: Option<&str>,
+    weighting: Option<&str>,
+) -> Result<()> {
+    let text = std::fs::read_to_string(results).map_err(|e| Error::io(results, e))?;
+    let (system, warning) = results_units(results, units)?;
+    if let Some(w) = warning {
+        warn(format_args!("warning: {w}"));
+    }
+    let to_m = guideway::units::unit_of(system, guideway::units::Quantity::Length).factor;
+    let weighting = weighting
+        .map(|w| {
+            use guideway::metrics::weighting::Weighting::*;
+            [Wk, Wd, Wc, We, Wj, Wf]
+                .into_iter()
+                .find(|k| k.name().eq_ignore_ascii_case(w))
+                .ok_or_else(|| CliError::Weighting(w.to_string()))
+        })
+        .transpose()?;
+    let chans = (!channels.is_empty()).then_some(channels);
+    outln!("# units of {}: {}", results.display(), system.name());
+    out!(
+        "{}",
+        guideway::metrics::metrics_report(&text, chans, None, weighting, to_m)
+            .map_err(Error::from)?
+    );
+    Ok(())
+}
+
+/// `guideway sweep`: check what it would overwrite, build the spec, then print or run it.
+fn sweep(
+    args: &guideway::sweep::SweepArgs,
+    jobs: Option<usize>,
+    quiet: bool,
+    print_cases: bool,
+    print_fingerprint: bool,
+) -> Result<()> {
+    // The sweep's own files never replace what it reads.
+    for f in ["cases.csv", "summary.txt", "journal.jsonl"] {
+        refuse_overwrite(
+            &args.out.join(f),
+            std::iter::once(("the model", args.model.as_path()))
+                .chain(args.cases.as_deref().map(|c| ("the --cases list", c))),
+        )?;
+    }
+    let spec = guideway::sweep::SweepSpec::from_args(args)?;
+    if print_fingerprint {
+        println!("{}", spec.fingerprint()?);
+        return Ok(());
+    }
+    if print_cases {
+        out!("{}", case_list(&spec)?);
+        return Ok(());
+    }
+    let rep = guideway::sweep::run_sweep(
+        &spec,
+        &guideway::sweep::SweepOptions {
+            jobs,
+            progress: !quiet,
+            stop_after: None,
+        },
+    )?;
+    out!(
+        "{}",
+        std::fs::read_to_string(spec.out.join("summary.txt")).unwrap_or_default()
+    );
+    for f in &rep.files {
+        outln!("wrote {}", f.display());
+    }
+    Ok(())
 }
 
 fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) -> Result<()> {
@@ -552,7 +567,8 @@ fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) ->
         .map_err(|e| Error::io(out, format!("cannot create the output directory: {e}")))?;
     // Nothing the run writes may be what it reads: the model, its data files, or (for the state
     // file) one of the run's own files.
-    let plot_names = guideway::output::plot_files(&sim.model().outputs.plots, sim.file())?;
+    let plot_names = guideway::output::plot_files(&sim.model().outputs.plots, sim.file())
+        .map_err(Error::from)?;
     let csv = out.join("results.csv");
     let summary_path = out.join("summary.txt");
     let mut outputs = vec![
@@ -613,7 +629,7 @@ fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) ->
     let plots = write_plots(&sim, &rec, out, &plot_names)?;
     if let Some(tmp) = state_tmp {
         let text = serde_json::to_string_pretty(&sim.saved_state())
-            .map_err(|e| Error::Usage(e.to_string()))?;
+            .map_err(|e| CliError::Json(e.to_string()))?;
         write_into(tmp, |w| w.write_all(text.as_bytes()))?;
     }
     let stats = sim.stats();
@@ -659,7 +675,7 @@ fn write_results_meta(sim: &Simulation, model: &Path, csv: &Path) -> Result<Path
         command: Some(std::env::args().collect::<Vec<_>>().join(" ")),
         channels,
     };
-    write_meta(csv, &meta)
+    Ok(write_meta(csv, &meta)?)
 }
 
 fn summary(
@@ -812,10 +828,7 @@ fn results_units(
 ) -> Result<(guideway::units::UnitSystem, Option<String>)> {
     use guideway::units::UnitSystem;
     let given = given
-        .map(|u| {
-            UnitSystem::parse(u)
-                .ok_or_else(|| Error::Usage(format!("--units: SI or lbf-in-s, got \"{u}\"")))
-        })
+        .map(|u| UnitSystem::parse(u).ok_or_else(|| CliError::Units(u.to_string())))
         .transpose()?;
     let meta = guideway::output::meta::read_meta(results)?;
     let side = guideway::output::meta::sidecar_path(results);
@@ -841,11 +854,10 @@ fn results_units(
         )),
         (Some(g), _) => Ok((g, None)),
         (None, Some(r)) => Ok((r, None)),
-        (None, None) => Err(Error::Usage(format!(
-            "{}: the unit system of the results is unknown (no {}): give --units SI or --units lbf-in-s",
-            results.display(),
-            side.display()
-        ))),
+        (None, None) => Err(CliError::UnknownUnits {
+            results: results.to_path_buf(),
+            sidecar: side,
+        }),
     }
 }
 
@@ -885,23 +897,9 @@ struct PlotLabels {
     difference: bool,
 }
 
-/// `guideway plot`.
-fn plot_runs(results: &[PathBuf], channels: &[String], out: &Path, o: PlotLabels) -> Result<()> {
-    let PlotLabels {
-        title,
-        y_label,
-        relative,
-        difference,
-    } = o;
-    use guideway::output::plot::{plot_panels, Panel, Series};
-    if results.is_empty() {
-        return Err(Error::Usage("plot: give at least one results.csv".into()));
-    }
-    if difference && results.len() < 2 {
-        return Err(Error::Usage(
-            "plot --difference: give two or more results.csv files".into(),
-        ));
-    }
+/// Read each results.csv, and the units of `channels` its results.meta.json records (each
+/// unit once, in first-seen order).
+fn read_runs(results: &[PathBuf], channels: &[String]) -> Result<(Vec<Recording>, Vec<String>)> {
     let mut recs = Vec::new();
     let mut units: Vec<String> = Vec::new();
     for r in results {
@@ -918,6 +916,25 @@ fn plot_runs(results: &[PathBuf], channels: &[String], out: &Path, o: PlotLabels
         }
         recs.push(rec);
     }
+    Ok((recs, units))
+}
+
+/// `guideway plot`.
+fn plot_runs(results: &[PathBuf], channels: &[String], out: &Path, o: PlotLabels) -> Result<()> {
+    let PlotLabels {
+        title,
+        y_label,
+        relative,
+        difference,
+    } = o;
+    use guideway::output::plot::{plot_panels, Panel, Series};
+    if results.is_empty() {
+        return Err(CliError::NothingToPlot);
+    }
+    if difference && results.len() < 2 {
+        return Err(CliError::DifferenceOfOne);
+    }
+    let (recs, units) = read_runs(results, channels)?;
     let names = run_names(results);
     let several = recs.len() > 1;
     let mut series = Vec::new();
@@ -970,13 +987,13 @@ fn plot_runs(results: &[PathBuf], channels: &[String], out: &Path, o: PlotLabels
     if difference {
         for (k, (rec, run)) in recs.iter().zip(&names).enumerate().skip(1) {
             if rec.time != recs[0].time {
-                return Err(Error::io(
+                return Err(CliError::from(Error::io(
                     results[k].as_path(),
                     format!(
                         "plot --difference: its times differ from those of {}",
                         names[0]
                     ),
-                ));
+                )));
             }
             for (j, c) in channels.iter().enumerate() {
                 let d: Vec<f64> = columns[k][j]
@@ -1015,6 +1032,8 @@ fn plot_runs(results: &[PathBuf], channels: &[String], out: &Path, o: PlotLabels
 
 /// `X=Y` -> (X, Y), for the `ssp` options.
 fn split_eq<'a>(s: &'a str, what: &str) -> Result<(&'a str, &'a str)> {
-    s.split_once('=')
-        .ok_or_else(|| Error::Usage(format!("--{what} \"{s}\": expected X=Y")))
+    s.split_once('=').ok_or_else(|| CliError::ExpectedPair {
+        option: what.to_string(),
+        text: s.to_string(),
+    })
 }

@@ -92,11 +92,28 @@ def files():
     return sorted(p for p in SRC.rglob("*.rs"))
 
 
+def without_tests(text):
+    """Drop `#[cfg(test)] mod NAME { ... }` blocks: a test may use any layer to build its case."""
+    while True:
+        m = re.search(r"#\[cfg\(test\)\]\s*mod\s+\w+\s*\{", text)
+        if not m:
+            return text
+        j, depth = m.end() - 1, 0
+        while j < len(text):
+            depth += {"{": 1, "}": -1}.get(text[j], 0)
+            if depth == 0:
+                break
+            j += 1
+        text = text[: m.start()] + re.sub(r"[^\n]", " ", text[m.start(): j + 1]) + text[j + 1:]
+
+
 def graph():
     edges = {}
     for p in files():
         me = top(p)
-        text = strip(p.read_text())
+        if p.name.endswith("tests.rs"):
+            continue  # test files (cfg(test) modules of their own) may use any layer
+        text = without_tests(strip(p.read_text()))
         if me == "error":
             # The join (src/error.rs): it names every layer's error enum, `crate::X::YError`,
             # and nothing else of a layer; those names are not a dependency on the layer.

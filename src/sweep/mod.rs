@@ -10,6 +10,7 @@
 //! A case's result depends only on the model, its values and its seed: each case has its own
 //! `Simulation`, nothing is shared between threads but the journal.
 
+pub mod error;
 pub mod grid;
 pub mod journal;
 pub mod metric;
@@ -18,6 +19,7 @@ pub mod report;
 
 use crate::error::{Error, Result};
 use crate::sim::Simulation;
+pub use error::{MetricError, SweepError};
 pub use grid::{Case, CaseSource, ParamSpec, Seeds};
 pub use journal::Entry;
 pub use metric::Metric;
@@ -57,21 +59,43 @@ pub struct PlotOptions {
 }
 
 /// The raw command-line form of a sweep, turned into a [`SweepSpec`] by [`SweepSpec::from_args`].
-#[derive(Debug, Clone, Default)]
+///
+/// One definition for `guideway sweep` (flattened into its subcommand) and the Dask runner
+/// (`python/guideway_dask/cli.py`), whose option names and help text
+/// `python/tests/test_dask_cli.py` compares with `guideway sweep --help`. The doc comments
+/// below are that help text.
+#[derive(Debug, Clone, Default, clap::Args)]
 pub struct SweepArgs {
     pub model: PathBuf,
-    /// `path=start:stop:step` or `path=v1,v2,...`.
+    /// `<path>=<start>:<stop>:<step>` or `<path>=<v1>,<v2>,...` (repeat for a grid).
+    #[arg(long = "param")]
     pub params: Vec<String>,
+    /// A CSV list of cases instead: a header of paths (and optionally `seed`), one row each.
+    #[arg(long)]
     pub cases: Option<PathBuf>,
+    /// Seeds per grid point: every roughness with a `seed` key gets base_seed + k (alone, a
+    /// Monte Carlo run of the model as it is). At most 1e6 cases (points x seeds) per sweep.
+    #[arg(long)]
     pub seeds: Option<usize>,
+    #[arg(long, default_value_t = 1)]
     pub base_seed: u64,
+    /// `max_abs(<channel>)`, `max(...)`, `min(...)`, `rms(...)`, `mean(...)`, `final(...)`,
+    /// `aw(...)` (ISO 2631-1 weighted rms, m/s2), `wz(...)` (Sperling's ride index).
+    #[arg(long = "metric", required = true)]
     pub metrics: Vec<String>,
-    /// `metric=value`, the metric as written in `metrics` (or its index, 0-based).
+    /// `<metric>=<value>`: a limit line on that metric's plot, counted in the summary.
+    // The metric as written in `metrics`, or its 0-based index.
+    #[arg(long = "limit")]
     pub limits: Vec<String>,
-    /// `x=label` or `x`.
+    /// `<x>=<label>`: a vertical mark on the plots (in plotted x units).
+    #[arg(long = "mark")]
     pub marks: Vec<String>,
+    /// Plotted x = first parameter * this (3.6 turns m/s into km/h).
+    #[arg(long)]
     pub x_scale: Option<f64>,
+    #[arg(long)]
     pub x_label: Option<String>,
+    #[arg(long, short, default_value = "sweep")]
     pub out: PathBuf,
 }
 
@@ -117,76 +141,25 @@ impl SweepSpec {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."));
-        let cases = match (&a.cases, a.params.is_empty()) {
-            (Some(_), false) => {
-                return Err(Error::Usage(
-                    "give either --param ranges or a --cases list, not both".into(),
-                ))
-            }
-            // Seeds alone are a Monte Carlo sweep: one grid point (no parameters), N seeds.
-            (None, true) if a.seeds.is_some() => CaseSource::Grid(Vec::new()),
-            (None, true) => return Err(Error::Usage(
-                "nothing to sweep: give --param <path>=<start>:<stop>:<step>, --cases <list.csv> or --seeds <N>"
-                    .into(),
-            )),
-            (Some(p), true) => {
-                let text = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
-                CaseSource::read_list(&text, &p.display().to_string())?
-            }
-            (None, false) => CaseSource::Grid(
-                a.params
-                    .iter()
-                    .map(|p| ParamSpec::parse(p))
-                    .collect::<Result<_>>()?,
-            ),
-        };
+        let cases = case_source(a)?;
         let metrics: Vec<Metric> = a
             .metrics
             .iter()
             .map(|m| Metric::parse(m))
             .collect::<Result<_>>()?;
         if metrics.is_empty() {
-            return Err(Error::Usage(
-                "give at least one --metric, e.g. max_abs(deck.midspan_acc)".into(),
-            ));
+            return Err(SweepError::NoMetric.into());
         }
-        let mut limits = Vec::new();
-        for l in &a.limits {
-            let (m, v) = l.rsplit_once('=').ok_or_else(|| {
-                Error::Usage(format!("--limit \"{l}\": expected <metric>=<value>"))
-            })?;
-            let v: f64 = v
-                .trim()
-                .parse()
-                .map_err(|_| Error::Usage(format!("--limit \"{l}\": \"{v}\" is not a number")))?;
-            let wanted = Metric::parse(m)
-                .map(|x| x.text)
-                .unwrap_or_else(|_| m.trim().to_string());
-            let k = metrics
-                .iter()
-                .position(|x| x.text == wanted)
-                .or_else(|| {
-                    m.trim()
-                        .parse::<usize>()
-                        .ok()
-                        .filter(|&k| k < metrics.len())
-                })
-                .ok_or_else(|| {
-                    Error::Usage(format!(
-                        "--limit \"{l}\": \"{m}\" is not one of the --metric expressions"
-                    ))
-                })?;
-            limits.push((k, v));
-        }
-        let mut marks = Vec::new();
-        for m in &a.marks {
-            let (x, label) = m.split_once('=').unwrap_or((m.as_str(), ""));
-            let x: f64 = x
-                .trim()
-                .parse()
-                .map_err(|_| Error::Usage(format!("--mark \"{m}\": \"{x}\" is not a number")))?;
-            marks.push((x, label.to_string()));
-        }
+        let limits = a
+            .limits
+            .iter()
+            .map(|l| parse_limit(l, &metrics))
+            .collect::<Result<_>>()?;
+        let marks = a
+            .marks
+            .iter()
+            .map(|m| parse_mark(m))
+            .collect::<Result<_>>()?;
         Ok(SweepSpec {
             model_text,
             base_dir,
@@ -279,6 +252,68 @@ fn parse_model(spec: &SweepSpec) -> Result<Value> {
     })?)
 }
 
+/// The cases of `--param` ranges, a `--cases` list or `--seeds` alone (one of them).
+fn case_source(a: &SweepArgs) -> Result<CaseSource> {
+    Ok(match (&a.cases, a.params.is_empty()) {
+        (Some(_), false) => return Err(SweepError::ParamsAndCases.into()),
+        // Seeds alone are a Monte Carlo sweep: one grid point (no parameters), N seeds.
+        (None, true) if a.seeds.is_some() => CaseSource::Grid(Vec::new()),
+        (None, true) => return Err(SweepError::NothingToSweep.into()),
+        (Some(p), true) => {
+            let text = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
+            CaseSource::read_list(&text, &p.display().to_string())?
+        }
+        (None, false) => CaseSource::Grid(
+            a.params
+                .iter()
+                .map(|p| ParamSpec::parse(p))
+                .collect::<Result<_>>()?,
+        ),
+    })
+}
+
+/// `--limit <metric>=<value>`: (index of the metric, value); the metric as written in a
+/// `--metric` (or its 0-based index).
+fn parse_limit(l: &str, metrics: &[Metric]) -> Result<(usize, f64)> {
+    let bad = |message: String| SweepError::Option {
+        option: "--limit",
+        text: l.to_string(),
+        message,
+    };
+    let (m, v) = l
+        .rsplit_once('=')
+        .ok_or_else(|| bad("expected <metric>=<value>".into()))?;
+    let v: f64 = v
+        .trim()
+        .parse()
+        .map_err(|_| bad(format!("\"{v}\" is not a number")))?;
+    let wanted = Metric::parse(m)
+        .map(|x| x.text)
+        .unwrap_or_else(|_| m.trim().to_string());
+    let k = metrics
+        .iter()
+        .position(|x| x.text == wanted)
+        .or_else(|| {
+            m.trim()
+                .parse::<usize>()
+                .ok()
+                .filter(|&k| k < metrics.len())
+        })
+        .ok_or_else(|| bad(format!("\"{m}\" is not one of the --metric expressions")))?;
+    Ok((k, v))
+}
+
+/// `--mark <x>=<label>` (or `<x>`): a vertical mark at x.
+fn parse_mark(m: &str) -> Result<(f64, String)> {
+    let (x, label) = m.split_once('=').unwrap_or((m, ""));
+    let x: f64 = x.trim().parse().map_err(|_| SweepError::Option {
+        option: "--mark",
+        text: m.to_string(),
+        message: format!("\"{x}\" is not a number"),
+    })?;
+    Ok((x, label.to_string()))
+}
+
 /// The metric channels, each once, in first-use order.
 fn metric_channels(spec: &SweepSpec) -> Vec<String> {
     let mut channels: Vec<String> = Vec::new();
@@ -299,7 +334,7 @@ fn probe_simulation(spec: &SweepSpec, base: &Value, channels: &[String]) -> Resu
         values: Vec::new(),
         seed: None,
     };
-    let v = case_model(base, &[], &probe, &[], channels).map_err(Error::Usage)?;
+    let v = case_model(base, &[], &probe, &[], channels).map_err(SweepError::CaseModel)?;
     Simulation::from_json_str(&v.to_string(), &spec.base_dir, &spec.model_label)
 }
 
@@ -359,7 +394,9 @@ fn run_case(
                     let col = rec.column(&m.channel).ok_or_else(|| {
                         format!("{}: channel \"{}\" was not recorded", m.text, m.channel)
                     })?;
-                    let x = m.eval_in(&rec.time, &col, to_m)?;
+                    let x = m
+                        .eval_in(&rec.time, &col, to_m)
+                        .map_err(|e| e.to_string())?;
                     Ok(x.is_finite().then_some(x))
                 })
                 .collect()
@@ -411,26 +448,12 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
     let cases = spec.cases.cases(spec.seeds)?;
     let paths = spec.cases.paths();
     let base = parse_model(spec)?;
-    let seed_paths = if spec.seeds.is_some() || cases.iter().any(|c| c.seed.is_some()) {
-        let s = seed_paths(&base);
-        if s.is_empty() {
-            return Err(Error::Usage(format!(
-                "{}: seeds were asked for, but no roughness entry has a \"seed\" key",
-                spec.model_label
-            )));
-        }
-        s
-    } else {
-        Vec::new()
-    };
+    let seed_paths = swept_seed_paths(spec, &base, &cases)?;
     let channels = metric_channels(spec);
     // Fail fast on what would fail every case: a broken model, an unknown channel, a path that
     // is not a numeric model value.
     let sim = probe_simulation(spec, &base, &channels)?;
-    for p in &paths {
-        crate::model::path::get_number_or_default(&base, sim.model(), p)
-            .map_err(|e| Error::Usage(format!("parameter {p}: {e}")))?;
-    }
+    check_paths(&sim, &base, &paths)?;
     std::fs::create_dir_all(&spec.out).map_err(|e| {
         Error::io(
             &spec.out,
@@ -443,77 +466,17 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
     let fingerprint = spec.fingerprint_with(&cases, &sim.data_files());
     let (journal, done) =
         journal::Journal::open(&spec.out.join("journal.jsonl"), &fingerprint, cases.len())?;
-    for (id, e) in &done {
-        let c = &cases[*id];
-        let same = e.params.len() == c.values.len()
-            && e.params
-                .iter()
-                .zip(&c.values)
-                .all(|(a, b)| a.to_bits() == b.to_bits())
-            && e.seed == c.seed;
-        if !same {
-            return Err(Error::io(
-                spec.out.join("journal.jsonl"),
-                format!(
-                    "case {id} in the journal has other parameters than this sweep's case {id}"
-                ),
-            ));
-        }
-    }
+    check_resumed(spec, &cases, &done)?;
     let resumed = done.len();
     let todo: Vec<&Case> = cases.iter().filter(|c| !done.contains_key(&c.id)).collect();
-
-    let pool = {
-        let mut b = rayon::ThreadPoolBuilder::new();
-        if let Some(j) = opts.jobs {
-            b = b.num_threads(j.max(1));
-        }
-        b.build()
-            .map_err(|e| Error::Usage(format!("cannot start worker threads: {e}")))?
+    let job = CaseJob {
+        spec,
+        base: &base,
+        paths: &paths,
+        seed_paths: &seed_paths,
+        channels: &channels,
     };
-    let threads = pool.current_num_threads();
-    let bar = progress_bar(opts.progress, cases.len() as u64, resumed as u64);
-    let journal = Mutex::new(journal);
-    let results = Mutex::new(Vec::<Entry>::new());
-    let first_error = Mutex::new(None::<Error>);
-    let started_cases = AtomicUsize::new(0);
-    pool.install(|| {
-        use rayon::prelude::*;
-        todo.par_iter().for_each(|c| {
-            if opts
-                .stop_after
-                .is_some_and(|k| started_cases.fetch_add(1, Ordering::SeqCst) >= k)
-            {
-                return;
-            }
-            if first_error.lock().map(|e| e.is_some()).unwrap_or(true) {
-                return; // the journal cannot be written: stop starting cases
-            }
-            let e = run_case(spec, &base, &paths, &seed_paths, &channels, c);
-            let appended = journal
-                .lock()
-                .map_err(|_| Error::Usage("journal lock poisoned".into()))
-                .and_then(|mut j| j.append(&e));
-            match appended {
-                Ok(()) => {
-                    if let Ok(mut r) = results.lock() {
-                        r.push(e);
-                    }
-                    bar.inc(1);
-                }
-                Err(err) => {
-                    if let Ok(mut f) = first_error.lock() {
-                        f.get_or_insert(err);
-                    }
-                }
-            }
-        });
-    });
-    bar.finish_and_clear();
-    if let Some(e) = first_error.into_inner().ok().flatten() {
-        return Err(e);
-    }
-    let new = results.into_inner().unwrap_or_default();
+    let (new, threads) = run_cases(&job, opts, &todo, journal, (cases.len(), resumed))?;
     let mut ran: Vec<usize> = new.iter().map(|e| e.case).collect();
     ran.sort_unstable();
     let mut all = done;
@@ -544,6 +507,138 @@ pub fn run_sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport> {
     Ok(rep)
 }
 
+/// The model's seed keys when the sweep sets seeds (refused when it has none), else none.
+fn swept_seed_paths(spec: &SweepSpec, base: &Value, cases: &[Case]) -> Result<Vec<String>> {
+    if spec.seeds.is_none() && !cases.iter().any(|c| c.seed.is_some()) {
+        return Ok(Vec::new());
+    }
+    let s = seed_paths(base);
+    if s.is_empty() {
+        return Err(SweepError::NoSeedKey {
+            model: spec.model_label.clone(),
+        }
+        .into());
+    }
+    Ok(s)
+}
+
+/// Every swept path is a numeric value of the model as written or as loaded (defaults filled).
+fn check_paths(sim: &Simulation, base: &Value, paths: &[String]) -> Result<()> {
+    for p in paths {
+        crate::model::path::get_number_or_default(base, sim.model(), p).map_err(|e| {
+            SweepError::Parameter {
+                path: p.clone(),
+                message: e.to_string(),
+            }
+        })?;
+    }
+    Ok(())
+}
+
+/// The journal's cases are this sweep's: same values (to the bit) and seed under each id.
+fn check_resumed(
+    spec: &SweepSpec,
+    cases: &[Case],
+    done: &std::collections::BTreeMap<usize, Entry>,
+) -> Result<()> {
+    for (id, e) in done {
+        let c = &cases[*id];
+        let same = e.params.len() == c.values.len()
+            && e.params
+                .iter()
+                .zip(&c.values)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+            && e.seed == c.seed;
+        if !same {
+            return Err(Error::io(
+                spec.out.join("journal.jsonl"),
+                format!(
+                    "case {id} in the journal has other parameters than this sweep's case {id}"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// What every case of one sweep is built from.
+struct CaseJob<'a> {
+    spec: &'a SweepSpec,
+    base: &'a Value,
+    paths: &'a [String],
+    seed_paths: &'a [String],
+    channels: &'a [String],
+}
+
+/// Run `todo` on the thread pool, appending each entry to the journal as it finishes; the
+/// first journal failure stops new cases and is returned. `(total, resumed)` sizes the
+/// progress bar. Returns the new entries and the number of threads.
+fn run_cases(
+    job: &CaseJob,
+    opts: &SweepOptions,
+    todo: &[&Case],
+    journal: journal::Journal,
+    (total, resumed): (usize, usize),
+) -> Result<(Vec<Entry>, usize)> {
+    let pool = {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(j) = opts.jobs {
+            b = b.num_threads(j.max(1));
+        }
+        b.build().map_err(|e| SweepError::Threads(e.to_string()))?
+    };
+    let threads = pool.current_num_threads();
+    let bar = progress_bar(opts.progress, total as u64, resumed as u64);
+    let journal = Mutex::new(journal);
+    let results = Mutex::new(Vec::<Entry>::new());
+    let first_error = Mutex::new(None::<Error>);
+    let started_cases = AtomicUsize::new(0);
+    pool.install(|| {
+        use rayon::prelude::*;
+        todo.par_iter().for_each(|c| {
+            if opts
+                .stop_after
+                .is_some_and(|k| started_cases.fetch_add(1, Ordering::SeqCst) >= k)
+            {
+                return;
+            }
+            if first_error.lock().map(|e| e.is_some()).unwrap_or(true) {
+                return; // the journal cannot be written: stop starting cases
+            }
+            let e = run_case(
+                job.spec,
+                job.base,
+                job.paths,
+                job.seed_paths,
+                job.channels,
+                c,
+            );
+            let appended = journal
+                .lock()
+                .map_err(|_| Error::from(SweepError::JournalPoisoned))
+                .and_then(|mut j| j.append(&e));
+            match appended {
+                Ok(()) => {
+                    if let Ok(mut r) = results.lock() {
+                        r.push(e);
+                    }
+                    bar.inc(1);
+                }
+                Err(err) => {
+                    if let Ok(mut f) = first_error.lock() {
+                        f.get_or_insert(err);
+                    }
+                }
+            }
+        });
+    });
+    bar.finish_and_clear();
+    if let Some(e) = first_error.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    Ok((results.into_inner().unwrap_or_default(), threads))
+}
+
 /// The lock file of an output directory; the Dask runner takes the same one.
 pub const LOCK_FILE: &str = "sweep.lock";
 
@@ -559,12 +654,11 @@ fn lock_dir(out: &Path) -> Result<std::fs::File> {
         .map_err(|e| Error::io(&path, e))?;
     match f.try_lock() {
         Ok(()) => Ok(f),
-        Err(std::fs::TryLockError::WouldBlock) => Err(Error::Usage(format!(
-            "{}: another sweep is running into this directory (it holds {}): wait for it to \
-             finish, or give another --out",
-            out.display(),
-            path.display()
-        ))),
+        Err(std::fs::TryLockError::WouldBlock) => Err(SweepError::Busy {
+            out: out.to_path_buf(),
+            lock: path,
+        }
+        .into()),
         Err(std::fs::TryLockError::Error(e)) => Err(Error::io(&path, format!("cannot lock: {e}"))),
     }
 }
