@@ -223,7 +223,7 @@ fn checker_recognizes_good_and_bad() {
         }
     );
     assert_eq!(outcome("{", false), harness::Outcome::Error);
-    let bad = guideway::Error::Usage("no file named".into());
+    let bad = guideway::Error::io("elsewhere.json", "no file named");
     assert!(matches!(
         harness::judge_error(&bad),
         harness::Outcome::BadError { .. }
