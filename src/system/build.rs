@@ -35,39 +35,11 @@ impl System {
         }
 
         // Elements (eq. 9: M = sum C_i^T m_i C_i, kept as index triplets).
-        let mut elements: Vec<Box<dyn Element>> = Vec::new();
-        let mut names: HashMap<String, usize> = HashMap::new();
-        for (k, ev) in model.elements.iter().enumerate() {
-            let path = format!("$.elements[{k}]");
-            let e = crate::elements::build(ev, k, &ctx, &path)?;
-            if names.insert(e.name().to_string(), k).is_some() {
-                return Err(ModelError::new(
-                    file,
-                    format!("{path}.name"),
-                    format!("duplicate element name \"{}\"", e.name()),
-                ));
-            }
-            elements.push(e);
-        }
+        let (elements, names) = build_elements(model, &ctx)?;
         let mut mass_terms = Vec::new();
         for e in &elements {
             e.mass(&mut mass_terms);
         }
-        let has_tire = model
-            .elements
-            .iter()
-            .any(|e| e.get("type").and_then(|t| t.as_str()) == Some("tire_side_slip"));
-        if has_tire && opt.speed <= 0.0 {
-            return Err(ModelError::new(
-                file,
-                "$.options.speed",
-                format!(
-                    "tire side-slip needs a forward speed > 0, got {}",
-                    opt.speed
-                ),
-            ));
-        }
-
         // Inputs are numbered in fmi-section order.
         let fmi_inputs: &[FmiInput] = model
             .fmi
@@ -538,4 +510,42 @@ fn push_profile_events(p: &Profile, x0: f64, motion: &Motion, events: &mut Vec<f
                 .filter_map(|x| motion.passing_time(x0, x)),
         ),
     }
+}
+
+/// The elements stage: every element of the model built from its spec, and the index of each by
+/// name (a name may appear once). An element that needs a forward speed refuses a model without
+/// one here.
+fn build_elements(
+    model: &Model,
+    ctx: &BuildCtx,
+) -> Result<(Vec<Box<dyn Element>>, HashMap<String, usize>), ModelError> {
+    let mut elements: Vec<Box<dyn Element>> = Vec::new();
+    let mut names: HashMap<String, usize> = HashMap::new();
+    for (k, ev) in model.elements.iter().enumerate() {
+        let path = format!("$.elements[{k}]");
+        let e = crate::elements::build(ev, k, ctx, &path)?;
+        if names.insert(e.name().to_string(), k).is_some() {
+            return Err(ModelError::new(
+                ctx.file,
+                format!("{path}.name"),
+                format!("duplicate element name \"{}\"", e.name()),
+            ));
+        }
+        elements.push(e);
+    }
+    let has_tire = model
+        .elements
+        .iter()
+        .any(|e| e.get("type").and_then(|t| t.as_str()) == Some("tire_side_slip"));
+    if has_tire && model.options.speed <= 0.0 {
+        return Err(ModelError::new(
+            ctx.file,
+            "$.options.speed",
+            format!(
+                "tire side-slip needs a forward speed > 0, got {}",
+                model.options.speed
+            ),
+        ));
+    }
+    Ok((elements, names))
 }
