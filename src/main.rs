@@ -387,9 +387,9 @@ fn check(model: &Path) -> Result<()> {
         model.display(),
         sim.title(),
         sim.model().nodes.len(),
-        s.dofs.len(),
+        s.dofs().len(),
         s.nfree(),
-        s.elements.len(),
+        s.elements().len(),
         sim.model().constraints.len(),
         sim.events().len(),
         sim.channels().len()

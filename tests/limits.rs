@@ -262,7 +262,7 @@ fn a_large_model_with_static_initial_conditions_runs() {
         "static solve of {n} DOFs: {:.2} s",
         t0.elapsed().as_secs_f64()
     );
-    let g = sim.system().gravity;
+    let g = sim.system().gravity();
     let want = chain_tip(n, g, 1e4);
     let got = sim.state().q[n - 1];
     assert!((got - want).abs() <= 1e-8 * want.abs(), "{got} vs {want}");
@@ -280,7 +280,7 @@ fn banded_static_solve_matches_the_dense_one() {
         guideway::Simulation::from_json_str(&m.to_string(), Path::new("."), "c.json").unwrap();
     let dense = sim.static_solution(false).unwrap();
     let band = sim.static_solution(true).unwrap();
-    let want = chain_tip(300, sim.system().gravity, 1e4);
+    let want = chain_tip(300, sim.system().gravity(), 1e4);
     assert!((dense[299] - want).abs() <= 1e-9 * want.abs());
     assert!(
         (band[299] - want).abs() <= 1e-9 * want.abs(),

@@ -30,13 +30,13 @@ pub fn find_feedthrough(
         .collect();
     let base = crate::output::observe(sys, outputs, t, &q, &v, eps)?;
     for k in 0..n_in {
-        let saved = sys.inputs[k];
-        sys.inputs[k].value = 0.37 + saved.value;
-        sys.inputs[k].derivative = 0.0;
-        sys.inputs[k].t_set = t;
+        let saved = sys.inputs_mut()[k];
+        sys.inputs_mut()[k].value = 0.37 + saved.value;
+        sys.inputs_mut()[k].derivative = 0.0;
+        sys.inputs_mut()[k].t_set = t;
         sys.invalidate();
         let pert = crate::output::observe(sys, outputs, t, &q, &v, eps)?;
-        sys.inputs[k] = saved;
+        sys.inputs_mut()[k] = saved;
         sys.invalidate();
         for (o, (b, p)) in base.iter().zip(&pert).enumerate() {
             let scale = b.0.abs().max(p.0.abs()).max(1e-300);

@@ -66,8 +66,8 @@ const SUFFIX: [&str; 4] = ["", ".vel", ".acc", ".jerk"];
 /// element channels, probes.
 pub fn catalogue(sys: &System) -> Vec<Channel> {
     let mut out = Vec::new();
-    for i in 0..sys.dofs.len() {
-        let comp = sys.dofs.component(i);
+    for i in 0..sys.dofs().len() {
+        let comp = sys.dofs().component(i);
         let base = if crate::dofs::is_rotation(comp) {
             Quantity::Angle
         } else if crate::dofs::is_translation(comp) {
@@ -79,15 +79,15 @@ pub fn catalogue(sys: &System) -> Vec<Channel> {
         let mut q = base;
         for order in 0..4u8 {
             out.push(Channel {
-                name: format!("{}{}", sys.dofs.name(i), SUFFIX[order as usize]),
+                name: format!("{}{}", sys.dofs().name(i), SUFFIX[order as usize]),
                 quantity: q,
-                description: format!("{} of {}", what[order as usize], sys.dofs.name(i)),
+                description: format!("{} of {}", what[order as usize], sys.dofs().name(i)),
                 source: Source::Dof { dof: i, order },
             });
             q = rate_of(q);
         }
     }
-    for (e, el) in sys.elements.iter().enumerate() {
+    for (e, el) in sys.elements().iter().enumerate() {
         for (k, c) in el.channels().into_iter().enumerate() {
             out.push(Channel {
                 name: format!("{}.{}", el.name(), c.suffix),
@@ -97,7 +97,7 @@ pub fn catalogue(sys: &System) -> Vec<Channel> {
             });
         }
     }
-    for (p, pr) in sys.probes.iter().enumerate() {
+    for (p, pr) in sys.structure().probes().iter().enumerate() {
         let mut q = Quantity::Length;
         for order in 0..3u8 {
             let name = format!("{}.z{}", pr.name, SUFFIX[order as usize]);
@@ -106,7 +106,7 @@ pub fn catalogue(sys: &System) -> Vec<Channel> {
                 quantity: q,
                 description: format!(
                     "guideway {} at x = {} ({})",
-                    sys.lines[pr.line].name,
+                    sys.structure().lines()[pr.line].name,
                     pr.x,
                     ["deflection", "velocity", "acceleration"][order as usize]
                 ),
@@ -197,27 +197,27 @@ fn origin(sys: &System, src: Source, channel: &str) -> (String, String) {
     match src {
         Source::Dof { dof, .. } => {
             let k = sys
-                .dofs
+                .dofs()
                 .nodes()
                 .iter()
                 .rposition(|n| n.first <= dof)
                 .unwrap_or(0);
-            let n = &sys.dofs.nodes()[k];
+            let n = &sys.dofs().nodes()[k];
             (
                 format!(
                     "node \"{}\" (component \"{}\")",
                     n.name,
-                    sys.dofs.component(dof)
+                    sys.dofs().component(dof)
                 ),
                 format!("$.nodes[{k}].name"),
             )
         }
         Source::Element { elem, .. } => (
-            format!("element \"{}\"", sys.elements[elem].name()),
+            format!("element \"{}\"", sys.elements()[elem].name()),
             format!("$.elements[{elem}].name"),
         ),
         Source::Probe { probe, .. } => (
-            format!("probe \"{}\"", sys.probes[probe].name),
+            format!("probe \"{}\"", sys.structure().probes()[probe].name),
             format!("$.outputs.probes[{probe}].name"),
         ),
         Source::Meter { meter, .. } => (
@@ -250,8 +250,8 @@ fn point(
     sys.accel(t, q, v, &mut a)?;
     let (y, yd, ydd) = sys.full_state(t, q, v, &a)?;
     let ctx = sys.ctx(t);
-    let mut elem = vec![Vec::new(); sys.elements.len()];
-    for (e, el) in sys.elements.iter().enumerate() {
+    let mut elem = vec![Vec::new(); sys.elements().len()];
+    for (e, el) in sys.elements().iter().enumerate() {
         if need_elem[e] {
             el.channel_values(&ctx, &y, &yd, &ydd, &mut elem[e]);
         }
@@ -275,7 +275,7 @@ fn value(sys: &System, p: &Point, src: Source, q: &[f64], v: &[f64]) -> (f64, f6
         },
         Source::Element { elem, k } => p.elem[elem].get(k).copied().unwrap_or((f64::NAN, f64::NAN)),
         Source::Probe { probe, order } => {
-            let pr = &sys.probes[probe];
+            let pr = &sys.structure().probes()[probe];
             let w = sys.line_point(pr.line, pr.x, q, v, &p.a);
             match order {
                 0 => (w[0], w[1]),
@@ -298,7 +298,7 @@ pub fn observe(
     v: &[f64],
     eps: f64,
 ) -> Result<Vec<(f64, f64)>, IntegratorError> {
-    let mut need_elem = vec![false; sys.elements.len()];
+    let mut need_elem = vec![false; sys.elements().len()];
     for c in channels {
         if let Source::Element { elem, .. } = c.source {
             need_elem[elem] = true;
@@ -399,7 +399,7 @@ pub fn observe_values(
         }
         out
     } else {
-        let mut need_elem = vec![false; sys.elements.len()];
+        let mut need_elem = vec![false; sys.elements().len()];
         for c in channels {
             if let Source::Element { elem, .. } = c.source {
                 need_elem[elem] = true;

@@ -119,7 +119,7 @@ fn moving_mass_needs_the_c_dot_terms() {
     let a = run(rigid.clone());
     let b = run(sprung);
     let mut s = sim(rigid);
-    s.system_mut().drop_moving_terms = true;
+    s.system_mut().drop_moving_terms(true);
     let c = s.run(|_| {}).unwrap();
     let (ma, mb, mc) = (
         a.column("deck.midspan").unwrap(),
@@ -183,7 +183,7 @@ fn multistep_methods_restart_at_support_crossings() {
     ] {
         let restarted = with(m.clone(), 2e-4).run(|_| {}).unwrap();
         let mut carried = with(m.clone(), 2e-4);
-        carried.system_mut().events.clear();
+        carried.system_mut().clear_events();
         let carried = carried.run(|_| {}).unwrap();
         let (e1, e2) = (err(&restarted), err(&carried));
         assert!(

@@ -36,7 +36,7 @@ pub(super) fn apply(
             ] {
                 for (name, &val) in map {
                     let path = format!("$.initial.{which}.{name}");
-                    let i = sys.dofs.resolve(name, file, &path)?;
+                    let i = sys.dofs().resolve(name, file, &path)?;
                     let j = sys.free_index(i).ok_or_else(|| {
                         ModelError::new(file, &path, format!("\"{name}\" is constrained: give initial values of independent DOFs only"))
                     })?;
@@ -49,7 +49,7 @@ pub(super) fn apply(
             let saved = read_state_file(base_dir, name, file)?;
             for (name, &(q, v)) in &saved.dofs {
                 let j = sys
-                    .dofs
+                    .dofs()
                     .lookup(name)
                     .and_then(|i| sys.free_index(i))
                     .ok_or_else(|| {

@@ -148,7 +148,7 @@ impl Simulation {
     }
     /// Warnings about the model (they do not stop a run).
     pub fn warnings(&self) -> &[String] {
-        &self.sys.warnings
+        self.sys.warnings()
     }
     /// Integration counters so far.
     pub fn stats(&self) -> Stats {
@@ -160,7 +160,7 @@ impl Simulation {
     }
     /// Known event times.
     pub fn events(&self) -> &[f64] {
-        &self.sys.events
+        self.sys.structure().events()
     }
     /// The model's output channels (results.csv columns).
     pub fn channels(&self) -> &[Channel] {
@@ -267,7 +267,7 @@ impl Simulation {
             .into()),
             VarRef::Input(k) => {
                 let t = self.state.t;
-                let iv = &mut self.sys.inputs[k];
+                let iv = &mut self.sys.inputs_mut()[k];
                 *iv = InputValue {
                     value,
                     derivative: 0.0,
@@ -311,7 +311,7 @@ impl Simulation {
         if sys.nfree() != self.sys.nfree() {
             return Err(SimError::StructureChanged.into());
         }
-        sys.inputs = self.sys.inputs.clone();
+        sys.set_inputs(self.sys.inputs().to_vec());
         sys.keep_last_accel(!self.meters.meters.is_empty());
         self.sys = sys;
         self.integ = model.options.integrator.build();
@@ -327,7 +327,7 @@ impl Simulation {
         let (_, r) = self.table.get(vr)?;
         match r {
             VarRef::Param(k) => Ok(self.param_values[k]),
-            VarRef::Input(k) => Ok(self.sys.inputs[k].value),
+            VarRef::Input(k) => Ok(self.sys.inputs()[k].value),
             VarRef::Output(k) => Ok(self.outputs()?[k].0),
         }
     }
@@ -357,7 +357,7 @@ impl Simulation {
             .into());
         }
         let t = self.state.t;
-        let iv = &mut self.sys.inputs[k];
+        let iv = &mut self.sys.inputs_mut()[k];
         // Re-anchor at the current time so that value(t) is unchanged.
         iv.value += iv.derivative * (t - iv.t_set);
         iv.t_set = t;
@@ -424,7 +424,7 @@ impl Simulation {
             history: Default::default(),
         };
         self.stats = Stats::default();
-        for iv in &mut self.sys.inputs {
+        for iv in self.sys.inputs_mut() {
             iv.t_set = start_time;
         }
         self.sys.invalidate_all();
@@ -473,7 +473,7 @@ impl Simulation {
                 st.u = u;
             }
         }
-        let events = std::mem::take(&mut self.sys.events);
+        let events = self.sys.events();
         let eps = self.fd_eps();
         let (meters, inputs, states) = (
             &mut self.meters.meters,
@@ -499,7 +499,6 @@ impl Simulation {
                 Ok(())
             },
         );
-        self.sys.events = events;
         r.map_err(Error::from)
     }
 
@@ -558,7 +557,7 @@ impl Simulation {
             self.initialized = false;
             self.apply_params(&start)?;
         }
-        for (iv, &u) in self.sys.inputs.iter_mut().zip(&self.input_start) {
+        for (iv, &u) in self.sys.inputs_mut().iter_mut().zip(&self.input_start) {
             *iv = InputValue {
                 value: u,
                 derivative: 0.0,
@@ -583,7 +582,7 @@ impl Simulation {
             initialized: self.initialized,
             integ: self.state.clone(),
             params: self.param_values.clone(),
-            inputs: self.sys.inputs.clone(),
+            inputs: self.sys.inputs().to_vec(),
             stats: self.stats,
             meters: self.meter_states.clone(),
         }
@@ -591,7 +590,7 @@ impl Simulation {
 
     /// Restore a state from `save_state` (of an instance of the same model).
     pub fn load_state(&mut self, s: &SimState) -> Result<()> {
-        if s.params.len() != self.param_values.len() || s.inputs.len() != self.sys.inputs.len() {
+        if s.params.len() != self.param_values.len() || s.inputs.len() != self.sys.inputs().len() {
             return Err(SimError::OtherModel.into());
         }
         let n = self.sys.nfree();
@@ -608,7 +607,7 @@ impl Simulation {
         if s.params != self.param_values {
             self.apply_params(&s.params)?;
         }
-        self.sys.inputs = s.inputs.clone();
+        self.sys.set_inputs(s.inputs.clone());
         self.state = s.integ.clone();
         self.stats = s.stats;
         self.meter_states = s.meters.clone();
@@ -621,9 +620,9 @@ impl Simulation {
     /// The independent DOFs' state as a named state file (the paper's punch option).
     pub fn saved_state(&self) -> SavedState {
         let mut dofs = std::collections::BTreeMap::new();
-        for (j, &i) in self.sys.free.iter().enumerate() {
+        for (j, &i) in self.sys.structure().free().iter().enumerate() {
             dofs.insert(
-                self.sys.dofs.name(i).to_string(),
+                self.sys.dofs().name(i).to_string(),
                 (
                     self.state.q.get(j).copied().unwrap_or(0.0),
                     self.state.v.get(j).copied().unwrap_or(0.0),

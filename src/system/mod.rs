@@ -35,6 +35,7 @@ use crate::model::table::Table;
 use crate::model::TimeFunction;
 use crate::units::UnitSystem;
 use mass::{MassSolver, Row};
+use std::sync::Arc;
 
 /// Full (Y, Y', Y'').
 pub type FullState = (Vec<f64>, Vec<f64>, Vec<f64>);
@@ -141,9 +142,11 @@ struct ContactFrame {
     r: [f64; 3],
 }
 
-/// Scratch space of one evaluation (kept to avoid allocation in the time loop).
+/// The workspace: scratch space of one evaluation (kept to avoid allocation in the time loop)
+/// and the values cached per time. Nothing in it is an input: it can be dropped at any time
+/// (see [`System::invalidate_all`]) and is rebuilt from the structure and the inputs.
 #[derive(Debug, Clone, Default)]
-struct Scratch {
+struct Workspace {
     t: f64,
     frame_valid: bool,
     contacts: Vec<ContactFrame>,
@@ -195,91 +198,150 @@ impl AccelMemo {
     }
 }
 
-/// The assembled system.
+/// The fixed structure of the assembled system: what [`System::build`] makes of the model, not
+/// changed by a run (warnings about the model aside).
 #[derive(Debug)]
-pub struct System {
-    pub units: UnitSystem,
-    pub dofs: DofMap,
-    pub elements: Vec<Box<dyn Element>>,
+pub struct Structure {
+    units: UnitSystem,
+    dofs: DofMap,
+    elements: Vec<Box<dyn Element>>,
     /// Yc index -> full DOF.
-    pub free: Vec<usize>,
+    free: Vec<usize>,
     /// Expansion of full DOF i: `exp[exp_start[i]..exp_start[i+1]]`.
-    pub exp_start: Vec<usize>,
-    pub exp: Vec<(Prim, f64)>,
-    pub contacts: Vec<Contact>,
-    pub lines: Vec<Line>,
-    pub profiles: Vec<Profile>,
-    pub funcs: Vec<Func>,
-    pub forces: Vec<ExtForce>,
-    pub input_forces: Vec<InputForce>,
+    exp_start: Vec<usize>,
+    exp: Vec<(Prim, f64)>,
+    contacts: Vec<Contact>,
+    lines: Vec<Line>,
+    profiles: Vec<Profile>,
+    funcs: Vec<Func>,
+    forces: Vec<ExtForce>,
+    input_forces: Vec<InputForce>,
     /// Mass terms `(i, j, m_ij)` over full DOFs, from every element.
-    pub mass_terms: Vec<(usize, usize, f64)>,
+    mass_terms: Vec<(usize, usize, f64)>,
     /// Mass terms whose rows vary with time (a mass riding on a contact point).
-    pub varying_terms: Vec<usize>,
-    pub motion: Motion,
-    pub gravity: f64,
-    pub events: Vec<f64>,
-    pub probes: Vec<ProbeDef>,
-    /// Current input values (set by the simulation).
-    pub inputs: Vec<InputValue>,
-    /// Unit tests only (absent from the built library): drop the C' and C'' terms, to show that
-    /// they matter (src/sim/hook_tests.rs).
-    #[cfg(test)]
-    pub(crate) drop_moving_terms: bool,
+    varying_terms: Vec<usize>,
+    motion: Motion,
+    gravity: f64,
+    /// Known event times, shared with the driver while it integrates this system.
+    events: Arc<[f64]>,
+    probes: Vec<ProbeDef>,
     /// Things the user should know that do not stop the run.
-    pub warnings: Vec<String>,
-    scratch: Scratch,
+    warnings: Vec<String>,
 }
 
-impl System {
-    /// Number of independent DOFs.
-    pub fn nfree(&self) -> usize {
-        self.free.len()
+impl Structure {
+    pub fn units(&self) -> UnitSystem {
+        self.units
     }
-
+    pub fn dofs(&self) -> &DofMap {
+        &self.dofs
+    }
+    pub fn elements(&self) -> &[Box<dyn Element>] {
+        &self.elements
+    }
+    /// Full DOF of each independent DOF, in Yc order.
+    pub fn free(&self) -> &[usize] {
+        &self.free
+    }
+    pub fn lines(&self) -> &[Line] {
+        &self.lines
+    }
+    pub fn probes(&self) -> &[ProbeDef] {
+        &self.probes
+    }
+    pub fn events(&self) -> &[f64] {
+        &self.events
+    }
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
     fn terms(&self, i: usize) -> &[(Prim, f64)] {
         &self.exp[self.exp_start[i]..self.exp_start[i + 1]]
     }
+}
 
+/// The run-time inputs: what the simulation (and through it the FMI master) sets between
+/// steps. Parameters are not here: a new parameter value rebuilds the structure.
+#[derive(Debug, Clone, Default)]
+struct Inputs {
+    /// Current input values, in fmi-section order.
+    values: Vec<InputValue>,
+    /// Unit tests only (absent from the built library): drop the C' and C'' terms, to show that
+    /// they matter (src/sim/hook_tests.rs).
+    #[cfg(test)]
+    drop_moving_terms: bool,
+}
+
+impl Inputs {
+    /// `n` inputs, all zero.
+    fn new(n: usize) -> Inputs {
+        Inputs {
+            values: vec![InputValue::default(); n],
+            #[cfg(test)]
+            drop_moving_terms: false,
+        }
+    }
+
+    /// Input `k` at time `t` (held or extrapolated) and its rate; 0 for an unknown input.
+    fn at(&self, k: usize, t: f64) -> (f64, f64) {
+        match self.values.get(k) {
+            Some(iv) => (iv.value + iv.derivative * (t - iv.t_set), iv.derivative),
+            None => (0.0, 0.0),
+        }
+    }
+}
+
+/// The assembled system: its fixed structure, its run-time inputs and the workspace of an
+/// evaluation.
+#[derive(Debug)]
+pub struct System {
+    st: Structure,
+    inputs: Inputs,
+    work: Workspace,
+}
+
+impl Workspace {
     /// Evaluate C(t), C', C'' and Y0 pieces at time t (cached per time).
-    fn frame(&mut self, t: f64) -> Result<(), IntegratorError> {
-        if self.scratch.frame_valid && self.scratch.t == t {
+    fn frame(&mut self, st: &Structure, inputs: &Inputs, t: f64) -> Result<(), IntegratorError> {
+        if self.frame_valid && self.t == t {
             return Ok(());
         }
-        let v = self.motion.speed(t);
-        let s = &mut self.scratch;
-        let inputs = &self.inputs;
-        let input = |k: usize| -> (f64, f64) {
-            match inputs.get(k) {
-                Some(iv) => (iv.value + iv.derivative * (t - iv.t_set), iv.derivative),
-                None => (0.0, 0.0),
-            }
-        };
-        s.inputs.clear();
-        for k in 0..inputs.len() {
-            let (u, du) = input(k);
-            s.inputs.push([u, du]);
+        self.eval_inputs(inputs, t);
+        self.eval_funcs(st, inputs, t);
+        let changed = self.eval_contacts(st, inputs, t);
+        self.t = t;
+        self.frame_valid = true;
+        self.mass_rows(st, changed)
+    }
+
+    /// Input values and rates at `t`.
+    fn eval_inputs(&mut self, inputs: &Inputs, t: f64) {
+        self.inputs.clear();
+        for k in 0..inputs.values.len() {
+            let (u, du) = inputs.at(k, t);
+            self.inputs.push([u, du]);
         }
-        let eval_profile = |p: &Profile, x0: f64| -> [f64; 3] {
-            match p.arg() {
-                Arg::Time => p.eval(t, input),
-                Arg::Position => {
-                    let [g, g1, g2] = p.eval(self.motion.position(x0, t), input);
-                    [g, v * g1, v * v * g2]
-                }
-            }
-        };
-        s.funcs.clear();
-        for f in &self.funcs {
-            let [a, b, c] = eval_profile(&self.profiles[f.profile], f.x0);
-            s.funcs.push([f.scale * a, f.scale * b, f.scale * c]);
+    }
+
+    /// The prescribed functions and their first two time derivatives at `t`.
+    fn eval_funcs(&mut self, st: &Structure, inputs: &Inputs, t: f64) {
+        self.funcs.clear();
+        for f in &st.funcs {
+            let [a, b, c] = eval_profile(st, inputs, &st.profiles[f.profile], f.x0, t);
+            self.funcs.push([f.scale * a, f.scale * b, f.scale * c]);
         }
+    }
+
+    /// Each contact's span, mode shapes along the motion and roughness at `t`; `true` if a
+    /// contact moved onto another span (or off the line).
+    fn eval_contacts(&mut self, st: &Structure, inputs: &Inputs, t: f64) -> bool {
+        let v = st.motion.speed(t);
         let mut changed = false;
-        s.contacts
-            .resize(self.contacts.len(), ContactFrame::default());
-        for (c, cf) in self.contacts.iter().zip(s.contacts.iter_mut()) {
-            let line = &self.lines[c.line];
-            let x = self.motion.position(c.x0, t);
+        self.contacts
+            .resize(st.contacts.len(), ContactFrame::default());
+        for (c, cf) in st.contacts.iter().zip(self.contacts.iter_mut()) {
+            let line = &st.lines[c.line];
+            let x = st.motion.position(c.x0, t);
             let loc = line.locate(x);
             let span = loc.map(|l| l.0);
             if span != cf.span {
@@ -288,7 +350,7 @@ impl System {
             }
             cf.r = [0.0; 3];
             for &p in &c.roughness {
-                let r = eval_profile(&self.profiles[p], c.x0);
+                let r = eval_profile(st, inputs, &st.profiles[p], c.x0, t);
                 for (acc, v) in cf.r.iter_mut().zip(r) {
                     *acc += v;
                 }
@@ -305,7 +367,7 @@ impl System {
                     cf.ddphi[k] *= v * v;
                 }
                 #[cfg(test)]
-                if self.drop_moving_terms {
+                if inputs.drop_moving_terms {
                     cf.dphi.iter_mut().for_each(|d| *d = 0.0);
                     cf.ddphi.iter_mut().for_each(|d| *d = 0.0);
                 }
@@ -315,200 +377,74 @@ impl System {
                 cf.ddphi.clear();
             }
         }
-        s.t = t;
-        s.frame_valid = true;
-        // Rows of C for the mass terms: all of them on a new configuration, else the varying ones.
-        let rebuild = changed || s.solver.is_none() || s.config.len() != self.contacts.len();
+        changed
+    }
+
+    /// Rows of C for the mass terms: all of them (and the factorization) on a new
+    /// configuration, else the varying ones.
+    fn mass_rows(&mut self, st: &Structure, changed: bool) -> Result<(), IntegratorError> {
+        let rebuild = changed || self.solver.is_none() || self.config.len() != st.contacts.len();
         if rebuild {
-            s.config = s.contacts.iter().map(|c| c.span).collect();
-            s.rows.clear();
-            for &(i, j, _) in &self.mass_terms {
-                let (ri, vi) = row_of(
-                    &self.exp,
-                    &self.exp_start,
-                    &self.contacts,
-                    &self.lines,
-                    &s.contacts,
-                    i,
-                );
-                let (rj, vj) = row_of(
-                    &self.exp,
-                    &self.exp_start,
-                    &self.contacts,
-                    &self.lines,
-                    &s.contacts,
-                    j,
-                );
-                s.rows.push((ri, rj, vi || vj));
+            self.config = self.contacts.iter().map(|c| c.span).collect();
+            self.rows.clear();
+            for &(i, j, _) in &st.mass_terms {
+                let (ri, vi) = row_of(st, &self.contacts, i);
+                let (rj, vj) = row_of(st, &self.contacts, j);
+                self.rows.push((ri, rj, vi || vj));
             }
-            let dofs = &self.dofs;
-            let free = &self.free;
-            s.solver = Some(MassSolver::build(
-                free.len(),
-                &self.mass_terms,
-                &s.rows,
-                |a| dofs.name(free[a]).to_string(),
+            self.solver = Some(MassSolver::build(
+                st.free.len(),
+                &st.mass_terms,
+                &self.rows,
+                |a| st.dofs.name(st.free[a]).to_string(),
             )?);
         } else {
-            for &k in &self.varying_terms {
-                let (i, j, _) = self.mass_terms[k];
-                let (ri, _) = row_of(
-                    &self.exp,
-                    &self.exp_start,
-                    &self.contacts,
-                    &self.lines,
-                    &s.contacts,
-                    i,
-                );
-                let (rj, _) = row_of(
-                    &self.exp,
-                    &self.exp_start,
-                    &self.contacts,
-                    &self.lines,
-                    &s.contacts,
-                    j,
-                );
-                s.rows[k].0 = ri;
-                s.rows[k].1 = rj;
+            for &k in &st.varying_terms {
+                let (i, j, _) = st.mass_terms[k];
+                let (ri, _) = row_of(st, &self.contacts, i);
+                let (rj, _) = row_of(st, &self.contacts, j);
+                self.rows[k].0 = ri;
+                self.rows[k].1 = rj;
             }
         }
         Ok(())
     }
 
-    /// Form the per-time values and the mass factorization at `t`, to refuse at load a mass
-    /// block past [`crate::limits::MAX_DENSE_DOFS`]. Only that error is returned: a singular
-    /// mass is reported where it always was, when the run starts.
-    pub fn check_mass_size(&mut self, t: f64) -> Result<(), IntegratorError> {
-        let r = self.frame(t);
-        self.invalidate_all();
-        match r {
-            Err(e @ IntegratorError::TooLarge(_)) => Err(e),
-            _ => Ok(()),
-        }
-    }
-
-    /// Structural pattern of `da/dq` at rest at time `t`, symmetrized: `adj[j]` lists the
-    /// reduced DOFs whose acceleration may depend on `q[j]` or on which `a[j]` may depend.
-    /// An element couples the reduced DOFs of all its full DOFs (a contact point: the modes of
-    /// the span it is on at `t`), a mass term those of its two DOFs; the mass solve spreads a
-    /// row over its mass block. `None` if the pattern would hold more than `max_entries`
-    /// entries (it is then no use for a band anyway).
-    pub fn jacobian_pattern(
-        &mut self,
-        t: f64,
-        max_entries: usize,
-    ) -> Result<Option<Vec<Vec<usize>>>, IntegratorError> {
-        self.frame(t)?;
-        let n = self.nfree();
-        let reduced = |sys: &System, i: usize, out: &mut Vec<usize>| {
-            for &(p, _) in sys.terms(i) {
-                match p {
-                    Prim::Free(j) => out.push(j),
-                    Prim::Contact(c) => {
-                        if let Some(si) = sys.scratch.contacts[c].span {
-                            out.extend(&sys.lines[sys.contacts[c].line].spans[si].modes);
-                        }
-                    }
-                    _ => {}
-                }
-            }
-        };
-        let mut groups: Vec<Vec<usize>> = self.elements.iter().map(|e| e.dofs()).collect();
-        groups.extend(self.mass_terms.iter().map(|&(i, j, _)| vec![i, j]));
-        let Some(solver) = self.scratch.solver.as_ref() else {
-            return Err(IntegratorError::Singular {
-                what: "mass solver not built".into(),
-                t,
-            });
-        };
-        let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
-        let mut entries = 0usize;
-        let (mut cols, mut rows): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
-        for g in &groups {
-            cols.clear();
-            for &i in g {
-                reduced(self, i, &mut cols);
-            }
-            cols.sort_unstable();
-            cols.dedup();
-            rows.clear();
-            for &j in &cols {
-                rows.extend(&solver.blocks[solver.place[j].0].dofs);
-            }
-            rows.sort_unstable();
-            rows.dedup();
-            // Both directions, for the symmetric ordering.
-            entries = entries.saturating_add(rows.len().saturating_mul(cols.len()) * 2);
-            if entries > max_entries {
-                return Ok(None);
-            }
-            for &r in &rows {
-                for &c in &cols {
-                    adj[r].push(c);
-                    adj[c].push(r);
-                }
-            }
-        }
-        for a in &mut adj {
-            a.sort_unstable();
-            a.dedup();
-        }
-        Ok(Some(adj))
-    }
-
-    /// Keep the last acceleration evaluation for an observer that evaluates at the states the
-    /// integrator steps from (see `Scratch::memo`).
-    pub fn keep_last_accel(&mut self, on: bool) {
-        self.scratch.keep_memo = on;
-        self.scratch.memo = None;
-    }
-
-    /// Invalidate cached per-time values (after inputs or parameters change).
-    pub fn invalidate(&mut self) {
-        self.scratch.frame_valid = false;
-        self.scratch.memo = None;
-    }
-
-    /// Invalidate the mass factorization too (after a structural change).
-    pub fn invalidate_all(&mut self) {
-        self.invalidate();
-        self.scratch.solver = None;
-    }
-
-    /// Full Y, Y' and Ybar'' (the part of Y'' without C Yc'') from Yc, Yc'.
-    fn expand(&mut self, q: &[f64], v: &[f64]) {
-        let n = self.dofs.len();
-        let mut y = std::mem::take(&mut self.scratch.y);
-        let mut yd = std::mem::take(&mut self.scratch.yd);
-        let mut ybar = std::mem::take(&mut self.scratch.ybar);
+    /// Full Y, Y' and Ybar'' (the part of Y'' without C Yc'') from Yc, Yc', after `frame`.
+    fn expand(&mut self, st: &Structure, q: &[f64], v: &[f64]) {
+        let n = st.dofs.len();
+        let (mut y, mut yd, mut ybar) = (
+            std::mem::take(&mut self.y),
+            std::mem::take(&mut self.yd),
+            std::mem::take(&mut self.ybar),
+        );
         y.resize(n, 0.0);
         yd.resize(n, 0.0);
         ybar.resize(n, 0.0);
         for (i, ((y, yd), yb)) in y.iter_mut().zip(&mut yd).zip(&mut ybar).enumerate() {
-            [*y, *yd, *yb] = self.expand_one(i, q, v);
+            [*y, *yd, *yb] = self.expand_one(st, i, q, v);
         }
-        self.scratch.y = y;
-        self.scratch.yd = yd;
-        self.scratch.ybar = ybar;
+        self.y = y;
+        self.yd = yd;
+        self.ybar = ybar;
     }
 
     /// Y, Y' and Ybar'' of full DOF `i`, after `frame(t)`. Inlined: `expand` runs it for every
     /// DOF inside each right-hand side, where a call per DOF costs ~15 % of the evaluation.
     #[inline(always)]
-    fn expand_one(&self, i: usize, q: &[f64], v: &[f64]) -> [f64; 3] {
-        let s = &self.scratch;
+    fn expand_one(&self, st: &Structure, i: usize, q: &[f64], v: &[f64]) -> [f64; 3] {
         let (mut y, mut yd, mut yb) = (0.0, 0.0, 0.0);
-        for &(p, w) in self.terms(i) {
+        for &(p, w) in st.terms(i) {
             match p {
                 Prim::Free(j) => {
                     y += w * q[j];
                     yd += w * v[j];
                 }
                 Prim::Contact(c) => {
-                    let cf = &s.contacts[c];
+                    let cf = &self.contacts[c];
                     let (mut a, mut b, mut d) = (cf.r[0], cf.r[1], cf.r[2]);
                     if let Some(si) = cf.span {
-                        let modes = &self.lines[self.contacts[c].line].spans[si].modes;
+                        let modes = &st.lines[st.contacts[c].line].spans[si].modes;
                         for (k, &m) in modes.iter().enumerate() {
                             a += cf.phi[k] * q[m];
                             b += cf.phi[k] * v[m] + cf.dphi[k] * q[m];
@@ -520,13 +456,13 @@ impl System {
                     yb += w * d;
                 }
                 Prim::Func(k) => {
-                    let f = s.funcs[k];
+                    let f = self.funcs[k];
                     y += w * f[0];
                     yd += w * f[1];
                     yb += w * f[2];
                 }
                 Prim::Input(k) => {
-                    let u = s.inputs.get(k).copied().unwrap_or([0.0, 0.0]);
+                    let u = self.inputs.get(k).copied().unwrap_or([0.0, 0.0]);
                     y += w * u[0];
                     yd += w * u[1];
                 }
@@ -536,42 +472,37 @@ impl System {
         [y, yd, yb]
     }
 
-    /// The full force vector F + G - D Y' - K Y at the expanded state (into scratch.f).
-    fn forces(&mut self, t: f64) {
-        let n = self.dofs.len();
-        let ctx = EvalCtx {
-            t,
-            speed: self.motion.speed(t),
-            gravity: self.gravity,
-        };
-        let s = &mut self.scratch;
-        s.f.clear();
-        s.f.resize(n, 0.0);
-        for e in &self.elements {
-            e.add_forces(&ctx, &s.y, &s.yd, &mut s.f);
+    /// The full force vector F + G - D Y' - K Y at the expanded state (into `f`).
+    fn forces(&mut self, st: &Structure, t: f64) {
+        let n = st.dofs.len();
+        let ctx = st.ctx(t);
+        self.f.clear();
+        self.f.resize(n, 0.0);
+        for e in &st.elements {
+            e.add_forces(&ctx, &self.y, &self.yd, &mut self.f);
         }
-        for ef in &self.forces {
-            ef.lin.scatter(ef.history.eval(t), &mut s.f);
+        for ef in &st.forces {
+            ef.lin.scatter(ef.history.eval(t), &mut self.f);
         }
-        for fi in &self.input_forces {
-            let u = s.inputs.get(fi.input).map(|u| u[0]).unwrap_or(0.0);
-            fi.lin.scatter(u, &mut s.f);
+        for fi in &st.input_forces {
+            let u = self.inputs.get(fi.input).map(|u| u[0]).unwrap_or(0.0);
+            fi.lin.scatter(u, &mut self.f);
         }
     }
 
     /// `out += C^T g` (g over full DOFs).
-    fn scatter_ct(&self, g: &[f64], out: &mut [f64]) {
+    fn scatter_ct(&self, st: &Structure, g: &[f64], out: &mut [f64]) {
         for (i, &gi) in g.iter().enumerate() {
             if gi == 0.0 {
                 continue;
             }
-            for &(p, w) in self.terms(i) {
+            for &(p, w) in st.terms(i) {
                 match p {
                     Prim::Free(j) => out[j] += w * gi,
                     Prim::Contact(c) => {
-                        let cf = &self.scratch.contacts[c];
+                        let cf = &self.contacts[c];
                         if let Some(si) = cf.span {
-                            let modes = &self.lines[self.contacts[c].line].spans[si].modes;
+                            let modes = &st.lines[st.contacts[c].line].spans[si].modes;
                             for (k, &m) in modes.iter().enumerate() {
                                 out[m] += w * cf.phi[k] * gi;
                             }
@@ -584,62 +515,34 @@ impl System {
     }
 
     /// `C^T (F - M Ybar'')` at (t, q, v), into `rhs`, after `frame(t)`.
-    fn reduced_force(&mut self, t: f64, q: &[f64], v: &[f64], rhs: &mut [f64]) {
-        self.expand(q, v);
-        self.forces(t);
-        let mut g = std::mem::take(&mut self.scratch.f);
-        for &(i, j, m) in &self.mass_terms {
-            g[i] -= m * self.scratch.ybar[j];
+    fn reduced_force(&mut self, st: &Structure, t: f64, q: &[f64], v: &[f64], rhs: &mut [f64]) {
+        self.expand(st, q, v);
+        self.forces(st, t);
+        let mut g = std::mem::take(&mut self.f);
+        for &(i, j, m) in &st.mass_terms {
+            g[i] -= m * self.ybar[j];
         }
         rhs.iter_mut().for_each(|r| *r = 0.0);
-        self.scatter_ct(&g, rhs);
-        self.scratch.f = g;
-    }
-
-    /// Full (Y, Y', Y'') at a state whose reduced acceleration is `a`.
-    pub fn full_state(
-        &mut self,
-        t: f64,
-        q: &[f64],
-        v: &[f64],
-        a: &[f64],
-    ) -> Result<FullState, IntegratorError> {
-        self.frame(t)?;
-        // Y'' = C a + Ybar'': expand (a, 0) has Y = C a + Y0 pieces; compute C a directly.
-        self.expand(q, v);
-        let (y, yd, ybar) = (
-            self.scratch.y.clone(),
-            self.scratch.yd.clone(),
-            self.scratch.ybar.clone(),
-        );
-        let ca = self.c_times(a);
-        let ydd: Vec<f64> = ca.iter().zip(&ybar).map(|(x, b)| x + b).collect();
-        Ok((y, yd, ydd))
-    }
-
-    /// C(t) x over full DOFs (rows only: no Y0), after `frame(t)`.
-    fn c_times(&self, x: &[f64]) -> Vec<f64> {
-        let mut out = Vec::new();
-        self.c_times_into(x, &mut out);
-        out
+        self.scatter_ct(st, &g, rhs);
+        self.f = g;
     }
 
     /// C(t) x into `out` (resized to the number of full DOFs).
-    fn c_times_into(&self, x: &[f64], out: &mut Vec<f64>) {
+    fn c_times_into(&self, st: &Structure, x: &[f64], out: &mut Vec<f64>) {
         out.clear();
-        out.extend((0..self.dofs.len()).map(|i| self.c_row(i, x)));
+        out.extend((0..st.dofs.len()).map(|i| self.c_row(st, i, x)));
     }
 
     /// Row `i` of C(t) times x, after `frame(t)`.
-    fn c_row(&self, i: usize, x: &[f64]) -> f64 {
+    fn c_row(&self, st: &Structure, i: usize, x: &[f64]) -> f64 {
         let mut o = 0.0;
-        for &(p, w) in self.terms(i) {
+        for &(p, w) in st.terms(i) {
             match p {
                 Prim::Free(j) => o += w * x[j],
                 Prim::Contact(c) => {
-                    let cf = &self.scratch.contacts[c];
+                    let cf = &self.contacts[c];
                     if let Some(si) = cf.span {
-                        let modes = &self.lines[self.contacts[c].line].spans[si].modes;
+                        let modes = &st.lines[st.contacts[c].line].spans[si].modes;
                         for (k, &m) in modes.iter().enumerate() {
                             o += w * cf.phi[k] * x[m];
                         }
@@ -651,21 +554,37 @@ impl System {
         o
     }
 
-    /// Y, Y' and Y'' of full DOF `i` alone, from the reduced state and accelerations `a` (what
-    /// [`System::full_state`] gives for every DOF, at the cost of one).
-    pub fn dof_state(
-        &mut self,
-        t: f64,
-        q: &[f64],
-        v: &[f64],
-        a: &[f64],
-        i: usize,
-    ) -> Result<[f64; 3], IntegratorError> {
-        self.frame(t)?;
-        let [y, yd, yb] = self.expand_one(i, q, v);
-        Ok([y, yd, self.c_row(i, a) + yb])
+    /// The reduced DOFs full DOF `i` reads at the current frame (a contact point: the modes of
+    /// the span it is on).
+    fn reduced_of(&self, st: &Structure, i: usize, out: &mut Vec<usize>) {
+        for &(p, _) in st.terms(i) {
+            match p {
+                Prim::Free(j) => out.push(j),
+                Prim::Contact(c) => {
+                    if let Some(si) = self.contacts[c].span {
+                        out.extend(&st.lines[st.contacts[c].line].spans[si].modes);
+                    }
+                }
+                _ => {}
+            }
+        }
     }
+}
 
+/// A profile at time `t`, or at x(t) = x0 + v t, with its first two time derivatives.
+fn eval_profile(st: &Structure, inputs: &Inputs, p: &Profile, x0: f64, t: f64) -> [f64; 3] {
+    let input = |k: usize| inputs.at(k, t);
+    match p.arg() {
+        Arg::Time => p.eval(t, input),
+        Arg::Position => {
+            let v = st.motion.speed(t);
+            let [g, g1, g2] = p.eval(st.motion.position(x0, t), input);
+            [g, v * g1, v * v * g2]
+        }
+    }
+}
+
+impl Structure {
     /// Evaluation context at t.
     pub fn ctx(&self, t: f64) -> EvalCtx {
         EvalCtx {
@@ -703,15 +622,219 @@ impl System {
     }
 }
 
+impl System {
+    /// The fixed structure.
+    pub fn structure(&self) -> &Structure {
+        &self.st
+    }
+
+    /// Number of independent DOFs.
+    pub fn nfree(&self) -> usize {
+        self.st.free.len()
+    }
+
+    /// Gravitational acceleration in the model's units.
+    pub fn gravity(&self) -> f64 {
+        self.st.gravity
+    }
+
+    /// The DOF map (of the structure).
+    pub fn dofs(&self) -> &DofMap {
+        &self.st.dofs
+    }
+
+    /// The elements (of the structure).
+    pub fn elements(&self) -> &[Box<dyn Element>] {
+        &self.st.elements
+    }
+
+    /// Known event times, shared: the driver reads them while it integrates this system.
+    pub fn events(&self) -> Arc<[f64]> {
+        Arc::clone(&self.st.events)
+    }
+
+    /// Warnings about the model (they do not stop a run).
+    pub fn warnings(&self) -> &[String] {
+        &self.st.warnings
+    }
+
+    /// Add a warning about the model.
+    pub fn warn(&mut self, w: String) {
+        self.st.warnings.push(w);
+    }
+
+    /// Current input values, in fmi-section order.
+    pub fn inputs(&self) -> &[InputValue] {
+        &self.inputs.values
+    }
+
+    /// Set input values. The caller invalidates the cached per-time values
+    /// ([`System::invalidate`]) where a change must be seen at the current time.
+    pub fn inputs_mut(&mut self) -> &mut [InputValue] {
+        &mut self.inputs.values
+    }
+
+    /// Replace the input values (a rebuilt system or a restored state takes over the old ones).
+    pub fn set_inputs(&mut self, values: Vec<InputValue>) {
+        self.inputs.values = values;
+    }
+
+    /// Unit tests only: forget the known events (src/sim/hook_tests.rs).
+    #[cfg(test)]
+    pub(crate) fn clear_events(&mut self) {
+        self.st.events = Arc::from(Vec::new());
+    }
+
+    /// Unit tests only: drop the C' and C'' terms (src/sim/hook_tests.rs).
+    #[cfg(test)]
+    pub(crate) fn drop_moving_terms(&mut self, on: bool) {
+        self.inputs.drop_moving_terms = on;
+    }
+
+    fn frame(&mut self, t: f64) -> Result<(), IntegratorError> {
+        self.work.frame(&self.st, &self.inputs, t)
+    }
+
+    /// Form the per-time values and the mass factorization at `t`, to refuse at load a mass
+    /// block past [`crate::limits::MAX_DENSE_DOFS`]. Only that error is returned: a singular
+    /// mass is reported where it always was, when the run starts.
+    pub fn check_mass_size(&mut self, t: f64) -> Result<(), IntegratorError> {
+        let r = self.frame(t);
+        self.invalidate_all();
+        match r {
+            Err(e @ IntegratorError::TooLarge(_)) => Err(e),
+            _ => Ok(()),
+        }
+    }
+
+    /// Structural pattern of `da/dq` at rest at time `t`, symmetrized: `adj[j]` lists the
+    /// reduced DOFs whose acceleration may depend on `q[j]` or on which `a[j]` may depend.
+    /// An element couples the reduced DOFs of all its full DOFs (a contact point: the modes of
+    /// the span it is on at `t`), a mass term those of its two DOFs; the mass solve spreads a
+    /// row over its mass block. `None` if the pattern would hold more than `max_entries`
+    /// entries (it is then no use for a band anyway).
+    pub fn jacobian_pattern(
+        &mut self,
+        t: f64,
+        max_entries: usize,
+    ) -> Result<Option<Vec<Vec<usize>>>, IntegratorError> {
+        self.frame(t)?;
+        let (st, work) = (&self.st, &self.work);
+        let n = st.free.len();
+        let mut groups: Vec<Vec<usize>> = st.elements.iter().map(|e| e.dofs()).collect();
+        groups.extend(st.mass_terms.iter().map(|&(i, j, _)| vec![i, j]));
+        let Some(solver) = work.solver.as_ref() else {
+            return Err(IntegratorError::Singular {
+                what: "mass solver not built".into(),
+                t,
+            });
+        };
+        let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
+        let mut entries = 0usize;
+        let (mut cols, mut rows): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
+        for g in &groups {
+            cols.clear();
+            for &i in g {
+                work.reduced_of(st, i, &mut cols);
+            }
+            cols.sort_unstable();
+            cols.dedup();
+            rows.clear();
+            for &j in &cols {
+                rows.extend(&solver.blocks[solver.place[j].0].dofs);
+            }
+            rows.sort_unstable();
+            rows.dedup();
+            // Both directions, for the symmetric ordering.
+            entries = entries.saturating_add(rows.len().saturating_mul(cols.len()) * 2);
+            if entries > max_entries {
+                return Ok(None);
+            }
+            for &r in &rows {
+                for &c in &cols {
+                    adj[r].push(c);
+                    adj[c].push(r);
+                }
+            }
+        }
+        for a in &mut adj {
+            a.sort_unstable();
+            a.dedup();
+        }
+        Ok(Some(adj))
+    }
+
+    /// Keep the last acceleration evaluation for an observer that evaluates at the states the
+    /// integrator steps from (see `Workspace::memo`).
+    pub fn keep_last_accel(&mut self, on: bool) {
+        self.work.keep_memo = on;
+        self.work.memo = None;
+    }
+
+    /// Invalidate cached per-time values (after inputs or parameters change).
+    pub fn invalidate(&mut self) {
+        self.work.frame_valid = false;
+        self.work.memo = None;
+    }
+
+    /// Invalidate the mass factorization too (after a structural change).
+    pub fn invalidate_all(&mut self) {
+        self.invalidate();
+        self.work.solver = None;
+    }
+
+    /// Full (Y, Y', Y'') at a state whose reduced acceleration is `a`.
+    pub fn full_state(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        a: &[f64],
+    ) -> Result<FullState, IntegratorError> {
+        self.frame(t)?;
+        // Y'' = C a + Ybar'': expand (a, 0) has Y = C a + Y0 pieces; compute C a directly.
+        let (st, work) = (&self.st, &mut self.work);
+        work.expand(st, q, v);
+        let (y, yd, ybar) = (work.y.clone(), work.yd.clone(), work.ybar.clone());
+        let mut ca = Vec::new();
+        work.c_times_into(st, a, &mut ca);
+        let ydd: Vec<f64> = ca.iter().zip(&ybar).map(|(x, b)| x + b).collect();
+        Ok((y, yd, ydd))
+    }
+
+    /// Y, Y' and Y'' of full DOF `i` alone, from the reduced state and accelerations `a` (what
+    /// [`System::full_state`] gives for every DOF, at the cost of one).
+    pub fn dof_state(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        a: &[f64],
+        i: usize,
+    ) -> Result<[f64; 3], IntegratorError> {
+        self.frame(t)?;
+        let [y, yd, yb] = self.work.expand_one(&self.st, i, q, v);
+        Ok([y, yd, self.work.c_row(&self.st, i, a) + yb])
+    }
+
+    /// Evaluation context at t.
+    pub fn ctx(&self, t: f64) -> EvalCtx {
+        self.st.ctx(t)
+    }
+
+    /// Deflection of line `l` at fixed x, with its first two time derivatives.
+    pub fn line_point(&self, l: usize, x: f64, q: &[f64], v: &[f64], a: &[f64]) -> [f64; 3] {
+        self.st.line_point(l, x, q, v, a)
+    }
+
+    /// Is full DOF `i` an independent one?
+    pub fn free_index(&self, i: usize) -> Option<usize> {
+        self.st.free_index(i)
+    }
+}
+
 /// Row of C for full DOF i at the current frame; `true` if it varies with time.
-fn row_of(
-    exp: &[(Prim, f64)],
-    exp_start: &[usize],
-    contacts: &[Contact],
-    lines: &[Line],
-    frames: &[ContactFrame],
-    i: usize,
-) -> (Row, bool) {
+fn row_of(st: &Structure, frames: &[ContactFrame], i: usize) -> (Row, bool) {
     let mut row: Row = Vec::new();
     let mut varying = false;
     let mut add = |a: usize, c: f64| {
@@ -721,14 +844,18 @@ fn row_of(
             row.push((a, c));
         }
     };
-    for &(p, w) in &exp[exp_start[i]..exp_start[i + 1]] {
+    for &(p, w) in st.terms(i) {
         match p {
             Prim::Free(j) => add(j, w),
             Prim::Contact(c) => {
                 varying = true;
                 let cf = &frames[c];
                 if let Some(si) = cf.span {
-                    for (k, &m) in lines[contacts[c].line].spans[si].modes.iter().enumerate() {
+                    for (k, &m) in st.lines[st.contacts[c].line].spans[si]
+                        .modes
+                        .iter()
+                        .enumerate()
+                    {
                         add(m, w * cf.phi[k]);
                     }
                 }
@@ -741,7 +868,7 @@ fn row_of(
 
 impl Dynamics for System {
     fn len(&self) -> usize {
-        self.free.len()
+        self.st.free.len()
     }
     fn accel(
         &mut self,
@@ -750,17 +877,17 @@ impl Dynamics for System {
         v: &[f64],
         a: &mut [f64],
     ) -> Result<(), IntegratorError> {
-        if let Some(m) = &self.scratch.memo {
+        if let Some(m) = &self.work.memo {
             if m.matches(t, q, v) {
                 a.copy_from_slice(&m.a);
                 return Ok(());
             }
         }
         self.frame(t)?;
-        self.reduced_force(t, q, v, a);
-        let s = &self.scratch;
-        match &s.solver {
-            Some(solver) => solver.solve(&self.mass_terms, &s.rows, a, t)?,
+        let (st, work) = (&self.st, &mut self.work);
+        work.reduced_force(st, t, q, v, a);
+        match &work.solver {
+            Some(solver) => solver.solve(&st.mass_terms, &work.rows, a, t)?,
             None => {
                 return Err(IntegratorError::Singular {
                     what: "mass solver not built".into(),
@@ -768,10 +895,10 @@ impl Dynamics for System {
                 })
             }
         }
-        if self.scratch.keep_memo {
-            let mut memo = self.scratch.memo.take().unwrap_or_default();
-            memo.store(t, q, v, a);
-            self.scratch.memo = Some(memo);
+        if work.keep_memo {
+            work.memo
+                .get_or_insert_with(AccelMemo::default)
+                .store(t, q, v, a);
         }
         Ok(())
     }
@@ -786,28 +913,29 @@ impl Dynamics for System {
         self.frame(t)?;
         // r = C^T M (C a + Ybar'') - C^T F = C^T M C a - C^T (F - M Ybar'').
         // Called n + 1 times per Jacobian and a few times per step: reuse the scratch vectors.
-        self.reduced_force(t, q, v, r);
-        let mut ca = std::mem::take(&mut self.scratch.ca);
-        let mut ma = std::mem::take(&mut self.scratch.ma);
-        let mut cma = std::mem::take(&mut self.scratch.cma);
-        self.c_times_into(a, &mut ca);
+        let (st, work) = (&self.st, &mut self.work);
+        work.reduced_force(st, t, q, v, r);
+        let mut ca = std::mem::take(&mut work.ca);
+        let mut ma = std::mem::take(&mut work.ma);
+        let mut cma = std::mem::take(&mut work.cma);
+        work.c_times_into(st, a, &mut ca);
         ma.clear();
         ma.resize(ca.len(), 0.0);
-        for &(i, j, m) in &self.mass_terms {
+        for &(i, j, m) in &st.mass_terms {
             ma[i] += m * ca[j];
         }
         cma.clear();
         cma.resize(r.len(), 0.0);
-        self.scatter_ct(&ma, &mut cma);
+        work.scatter_ct(st, &ma, &mut cma);
         for (ri, c) in r.iter_mut().zip(&cma) {
             *ri = c - *ri;
         }
-        self.scratch.ca = ca;
-        self.scratch.ma = ma;
-        self.scratch.cma = cma;
+        work.ca = ca;
+        work.ma = ma;
+        work.cma = cma;
         Ok(())
     }
     fn dof_name(&self, i: usize) -> String {
-        self.dofs.name(self.free[i]).to_string()
+        self.st.dofs.name(self.st.free[i]).to_string()
     }
 }

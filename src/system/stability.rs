@@ -56,7 +56,7 @@ pub fn check(sys: &mut System, integ: &dyn Integrator, t: f64, step: f64, h: f64
         } else {
             format!("$.options.step = {}", crate::limits::fmt_num(h))
         };
-        sys.warnings.push(format!(
+        sys.warn(format!(
             "{what}: beyond the stability limit of {} for the highest mode ({:.1} Hz): omega h = {:.2} > {:.3}; use a step below {:.3e} s or an unconditionally stable method (newmark with 2 beta >= gamma >= 1/2, hht, generalized_alpha, trapezoid)",
             integ.name(),
             w / (2.0 * std::f64::consts::PI),
