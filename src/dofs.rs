@@ -169,3 +169,17 @@ impl DofMap {
 pub fn valid_name(s: &str) -> bool {
     crate::model::names::is_name(s)
 }
+
+/// An independent (reduced) DOF: an index into Yc, the integrator's state. Full DOFs (indices
+/// into Y, the [`DofMap`]'s numbering) stay `usize` where the elements use them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ReducedDof(usize);
+
+impl ReducedDof {
+    pub fn new(j: usize) -> ReducedDof {
+        ReducedDof(j)
+    }
+    pub fn index(self) -> usize {
+        self.0
+    }
+}

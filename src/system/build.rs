@@ -110,13 +110,13 @@ fn fmi_inputs(model: &Model) -> &[FmiInput] {
 /// The profiles stage: the roughness functions, and the index of each by name.
 struct Profiles {
     list: Vec<Profile>,
-    names: HashMap<String, usize>,
+    names: HashMap<String, ProfileId>,
     file: String,
 }
 
 impl Profiles {
     /// The profile named `name` (referred to at `path`).
-    fn lookup(&self, name: &str, path: &str) -> Result<usize, ModelError> {
+    fn lookup(&self, name: &str, path: &str) -> Result<ProfileId, ModelError> {
         self.names.get(name).copied().ok_or_else(|| {
             ModelError::new(
                 &self.file,
@@ -134,7 +134,7 @@ fn build_profiles(
     file: &str,
 ) -> Result<Profiles, ModelError> {
     let mut list = Vec::new();
-    let mut names: HashMap<String, usize> = HashMap::new();
+    let mut names: HashMap<String, ProfileId> = HashMap::new();
     for (k, r) in model.roughness.iter().enumerate() {
         let path = format!("$.roughness[{k}]");
         let input = match r {
@@ -149,7 +149,10 @@ fn build_profiles(
         let per_metre =
             1.0 / crate::units::unit_of(model.units, crate::units::Quantity::Length).factor;
         let p = Profile::new(r, input, per_metre, base_dir, file, &path)?;
-        if names.insert(r.name().to_string(), k).is_some() {
+        if names
+            .insert(r.name().to_string(), ProfileId::new(k))
+            .is_some()
+        {
             return Err(ModelError::new(
                 file,
                 format!("{path}.name"),
@@ -243,7 +246,7 @@ fn constraint_defs<'a>(
                     x0: *x0,
                     scale: *scale,
                 });
-                let f = Prim::Func(d.funcs.len() - 1);
+                let f = Prim::Func(FuncId::new(d.funcs.len() - 1));
                 d.set(i, Def::Prim(f), dofs, file, &dof_path)?;
             }
             Constraint::Guideway {
@@ -273,7 +276,7 @@ fn constraint_defs<'a>(
                     x0: *x0,
                     roughness: rough,
                 });
-                let c = Prim::Contact(d.contacts.len() - 1);
+                let c = Prim::Contact(ContactId::new(d.contacts.len() - 1));
                 d.set(i, Def::Prim(c), dofs, file, &dof_path)?;
             }
         }
@@ -304,7 +307,7 @@ impl Expansion {
     /// The independent DOF that full DOF `i` is, if it is one.
     fn free_of(&self, i: usize) -> Option<usize> {
         match self.of(i) {
-            [(Prim::Free(j), w)] if *w == 1.0 => Some(*j),
+            [(Prim::Free(j), w)] if *w == 1.0 => Some(j.index()),
             _ => None,
         }
     }
@@ -323,7 +326,7 @@ fn expand_constraints(
     for i in 0..dofs.len() {
         match &defs[i] {
             None => {
-                resolved[i] = Some(vec![(Prim::Free(free.len()), 1.0)]);
+                resolved[i] = Some(vec![(Prim::Free(ReducedDof::new(free.len())), 1.0)]);
                 free.push(i);
             }
             Some(Def::Prim(p)) => resolved[i] = Some(vec![(*p, 1.0)]),
@@ -441,7 +444,8 @@ fn build_lines(
             ));
         }
         let roughness = match &g.roughness {
-            Some(r) => Some(profiles.lookup(r, &format!("{path}.roughness"))?),
+            // The guideway layer below numbers profiles as plain indices.
+            Some(r) => Some(profiles.lookup(r, &format!("{path}.roughness"))?.index()),
             None => None,
         };
         lines.push(Line {
@@ -478,14 +482,14 @@ fn check_mass_terms(
             let terms = exp.of(d);
             for &(p, _) in terms {
                 let kinked = match p {
-                    Prim::Func(f) => !profiles[defs.funcs[f].profile].is_smooth(),
+                    Prim::Func(f) => !profiles[defs.funcs[f.index()].profile.index()].is_smooth(),
                     Prim::Input(_) => true,
                     Prim::Contact(c) => {
                         varying = true;
-                        defs.contacts[c]
+                        defs.contacts[c.index()]
                             .roughness
                             .iter()
-                            .any(|&r| !profiles[r].is_smooth())
+                            .any(|&r| !profiles[r.index()].is_smooth())
                     }
                     _ => false,
                 };
@@ -565,7 +569,7 @@ fn build_forces(
             }
             FmiInput::Roughness { roughness, .. } => {
                 let p = profiles.lookup(roughness, &format!("{path}.roughness"))?;
-                if !matches!(profiles.list[p], Profile::Input(_)) {
+                if !matches!(profiles.list[p.index()], Profile::Input(_)) {
                     return Err(ModelError::new(
                         file,
                         format!("{path}.roughness"),
@@ -599,11 +603,11 @@ fn collect_events(
             events.extend(motion.passing_time(c.x0, xs));
         }
         for &r in &c.roughness {
-            push_profile_events(&profiles[r], c.x0, &motion, &mut events);
+            push_profile_events(&profiles[r.index()], c.x0, &motion, &mut events);
         }
     }
     for f in funcs {
-        push_profile_events(&profiles[f.profile], f.x0, &motion, &mut events);
+        push_profile_events(&profiles[f.profile.index()], f.x0, &motion, &mut events);
     }
     for f in forces {
         events.extend(f.history.breakpoints());

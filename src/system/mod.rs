@@ -17,12 +17,14 @@
 
 pub mod banded;
 pub mod build;
+pub mod ids;
 pub mod inputs;
 pub mod mass;
 pub mod stability;
 pub mod statics;
 
-pub use crate::dofs::DofMap;
+pub use crate::dofs::{DofMap, ReducedDof};
+pub use ids::{ContactId, FuncId, ProfileId};
 pub use inputs::InputValue;
 
 use crate::elements::connector::Lin;
@@ -44,11 +46,11 @@ pub type FullState = (Vec<f64>, Vec<f64>, Vec<f64>);
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Prim {
     /// Independent DOF `Yc[j]`.
-    Free(usize),
+    Free(ReducedDof),
     /// Contact point `c` on a guideway line.
-    Contact(usize),
+    Contact(ContactId),
     /// Prescribed function `k`.
-    Func(usize),
+    Func(FuncId),
     /// Input `k` (a prescribed displacement set from outside).
     Input(usize),
     /// The constant 1 (offsets of linear constraints).
@@ -61,13 +63,13 @@ pub struct Contact {
     pub name: String,
     pub line: usize,
     pub x0: f64,
-    pub roughness: Vec<usize>,
+    pub roughness: Vec<ProfileId>,
 }
 
 /// A prescribed function read at time t, or at x(t) = x0 + v t.
 #[derive(Debug, Clone)]
 pub struct Func {
-    pub profile: usize,
+    pub profile: ProfileId,
     pub x0: f64,
     pub scale: f64,
 }
@@ -327,7 +329,7 @@ impl Workspace {
     fn eval_funcs(&mut self, st: &Structure, inputs: &Inputs, t: f64) {
         self.funcs.clear();
         for f in &st.funcs {
-            let [a, b, c] = eval_profile(st, inputs, &st.profiles[f.profile], f.x0, t);
+            let [a, b, c] = eval_profile(st, inputs, &st.profiles[f.profile.index()], f.x0, t);
             self.funcs.push([f.scale * a, f.scale * b, f.scale * c]);
         }
     }
@@ -350,7 +352,7 @@ impl Workspace {
             }
             cf.r = [0.0; 3];
             for &p in &c.roughness {
-                let r = eval_profile(st, inputs, &st.profiles[p], c.x0, t);
+                let r = eval_profile(st, inputs, &st.profiles[p.index()], c.x0, t);
                 for (acc, v) in cf.r.iter_mut().zip(r) {
                     *acc += v;
                 }
@@ -437,14 +439,14 @@ impl Workspace {
         for &(p, w) in st.terms(i) {
             match p {
                 Prim::Free(j) => {
-                    y += w * q[j];
-                    yd += w * v[j];
+                    y += w * q[j.index()];
+                    yd += w * v[j.index()];
                 }
                 Prim::Contact(c) => {
-                    let cf = &self.contacts[c];
+                    let cf = &self.contacts[c.index()];
                     let (mut a, mut b, mut d) = (cf.r[0], cf.r[1], cf.r[2]);
                     if let Some(si) = cf.span {
-                        let modes = &st.lines[st.contacts[c].line].spans[si].modes;
+                        let modes = &st.lines[st.contacts[c.index()].line].spans[si].modes;
                         for (k, &m) in modes.iter().enumerate() {
                             a += cf.phi[k] * q[m];
                             b += cf.phi[k] * v[m] + cf.dphi[k] * q[m];
@@ -456,7 +458,7 @@ impl Workspace {
                     yb += w * d;
                 }
                 Prim::Func(k) => {
-                    let f = self.funcs[k];
+                    let f = self.funcs[k.index()];
                     y += w * f[0];
                     yd += w * f[1];
                     yb += w * f[2];
@@ -498,11 +500,11 @@ impl Workspace {
             }
             for &(p, w) in st.terms(i) {
                 match p {
-                    Prim::Free(j) => out[j] += w * gi,
+                    Prim::Free(j) => out[j.index()] += w * gi,
                     Prim::Contact(c) => {
-                        let cf = &self.contacts[c];
+                        let cf = &self.contacts[c.index()];
                         if let Some(si) = cf.span {
-                            let modes = &st.lines[st.contacts[c].line].spans[si].modes;
+                            let modes = &st.lines[st.contacts[c.index()].line].spans[si].modes;
                             for (k, &m) in modes.iter().enumerate() {
                                 out[m] += w * cf.phi[k] * gi;
                             }
@@ -538,11 +540,11 @@ impl Workspace {
         let mut o = 0.0;
         for &(p, w) in st.terms(i) {
             match p {
-                Prim::Free(j) => o += w * x[j],
+                Prim::Free(j) => o += w * x[j.index()],
                 Prim::Contact(c) => {
-                    let cf = &self.contacts[c];
+                    let cf = &self.contacts[c.index()];
                     if let Some(si) = cf.span {
-                        let modes = &st.lines[st.contacts[c].line].spans[si].modes;
+                        let modes = &st.lines[st.contacts[c.index()].line].spans[si].modes;
                         for (k, &m) in modes.iter().enumerate() {
                             o += w * cf.phi[k] * x[m];
                         }
@@ -559,10 +561,10 @@ impl Workspace {
     fn reduced_of(&self, st: &Structure, i: usize, out: &mut Vec<usize>) {
         for &(p, _) in st.terms(i) {
             match p {
-                Prim::Free(j) => out.push(j),
+                Prim::Free(j) => out.push(j.index()),
                 Prim::Contact(c) => {
-                    if let Some(si) = self.contacts[c].span {
-                        out.extend(&st.lines[st.contacts[c].line].spans[si].modes);
+                    if let Some(si) = self.contacts[c.index()].span {
+                        out.extend(&st.lines[st.contacts[c.index()].line].spans[si].modes);
                     }
                 }
                 _ => {}
@@ -616,7 +618,7 @@ impl Structure {
     /// Is full DOF `i` an independent one?
     pub fn free_index(&self, i: usize) -> Option<usize> {
         match self.terms(i) {
-            [(Prim::Free(j), w)] if *w == 1.0 => Some(*j),
+            [(Prim::Free(j), w)] if *w == 1.0 => Some(j.index()),
             _ => None,
         }
     }
@@ -846,12 +848,12 @@ fn row_of(st: &Structure, frames: &[ContactFrame], i: usize) -> (Row, bool) {
     };
     for &(p, w) in st.terms(i) {
         match p {
-            Prim::Free(j) => add(j, w),
+            Prim::Free(j) => add(j.index(), w),
             Prim::Contact(c) => {
                 varying = true;
-                let cf = &frames[c];
+                let cf = &frames[c.index()];
                 if let Some(si) = cf.span {
-                    for (k, &m) in st.lines[st.contacts[c].line].spans[si]
+                    for (k, &m) in st.lines[st.contacts[c.index()].line].spans[si]
                         .modes
                         .iter()
                         .enumerate()
