@@ -6,6 +6,7 @@
 //! configuration (which span each contact point is on); blocks that do (a mass riding on a span)
 //! are refactored at every evaluation. No dense global matrix appears in the time loop.
 
+use crate::dofs::ReducedDof;
 use crate::error::IntegratorError;
 use nalgebra::{DMatrix, DVector};
 
@@ -21,7 +22,7 @@ pub struct Block {
 }
 
 /// Sparse row of C: (Yc index, coefficient).
-pub type Row = Vec<(usize, f64)>;
+pub type Row = Vec<(ReducedDof, f64)>;
 
 /// Block partition and factors for one configuration.
 #[derive(Debug, Clone, Default)]
@@ -53,6 +54,7 @@ impl MassSolver {
         for (ri, rj, _) in rows {
             let mut first = None;
             for &(a, _) in ri.iter().chain(rj.iter()) {
+                let a = a.index();
                 touched[a] = true;
                 match first {
                     None => first = Some(a),
@@ -93,7 +95,7 @@ impl MassSolver {
             let Some(&(a, _)) = ri.first().or(rj.first()) else {
                 continue;
             };
-            let b = place[a].0;
+            let b = place[a.index()].0;
             blocks[b].terms.push(k);
             blocks[b].varying |= *varying;
         }
@@ -145,7 +147,7 @@ impl MassSolver {
             let (ri, rj, _) = &rows[k];
             for &(a, ca) in ri {
                 for &(c, cc) in rj {
-                    m[(self.place[a].1, self.place[c].1)] += mij * ca * cc;
+                    m[(self.place[a.index()].1, self.place[c.index()].1)] += mij * ca * cc;
                 }
             }
         }

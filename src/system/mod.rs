@@ -839,7 +839,7 @@ impl System {
 fn row_of(st: &Structure, frames: &[ContactFrame], i: usize) -> (Row, bool) {
     let mut row: Row = Vec::new();
     let mut varying = false;
-    let mut add = |a: usize, c: f64| {
+    let mut add = |a: ReducedDof, c: f64| {
         if let Some(e) = row.iter_mut().find(|e| e.0 == a) {
             e.1 += c;
         } else {
@@ -848,7 +848,7 @@ fn row_of(st: &Structure, frames: &[ContactFrame], i: usize) -> (Row, bool) {
     };
     for &(p, w) in st.terms(i) {
         match p {
-            Prim::Free(j) => add(j.index(), w),
+            Prim::Free(j) => add(j, w),
             Prim::Contact(c) => {
                 varying = true;
                 let cf = &frames[c.index()];
@@ -858,7 +858,7 @@ fn row_of(st: &Structure, frames: &[ContactFrame], i: usize) -> (Row, bool) {
                         .iter()
                         .enumerate()
                     {
-                        add(m, w * cf.phi[k]);
+                        add(ReducedDof::new(m), w * cf.phi[k]);
                     }
                 }
             }
