@@ -354,37 +354,63 @@ fn blank_numbers(s: &str) -> String {
     out
 }
 
-/// What the panic hook saw last on the worker thread.
-pub type PanicSlot = Arc<Mutex<Option<(String, String)>>>;
+/// Proof that the panic hook is installed; reads what it saw on the calling thread.
+///
+/// The process has one panic hook. It is installed once and writes into a slot of the thread
+/// that panicked, so that tests running in parallel in one binary (each with its own worker)
+/// never take each other's panics.
+#[derive(Debug, Clone, Copy)]
+pub struct PanicSlot(());
 
-/// Install a panic hook that records (location, message) for panics on threads named
-/// [`WORKER`] and stays quiet there; other threads keep the previous hook (test failures still
-/// print). Returns the slot the hook writes.
+thread_local! {
+    /// (location, message) of the last panic on this thread, set by the hook.
+    static LAST_PANIC: std::cell::RefCell<Option<(String, String)>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+impl PanicSlot {
+    /// What the hook saw last on the calling thread, leaving nothing behind.
+    pub fn take(&self) -> Option<(String, String)> {
+        LAST_PANIC.with(|s| s.borrow_mut().take())
+    }
+
+    fn clear(&self) {
+        LAST_PANIC.with(|s| *s.borrow_mut() = None);
+    }
+}
+
+/// Install (once per process) a panic hook that records (location, message) for panics on
+/// threads named [`WORKER`], each in its own thread's slot, and stays quiet there; other threads
+/// keep the previous hook (test failures still print).
 pub fn install_hook() -> PanicSlot {
-    let slot: PanicSlot = Arc::new(Mutex::new(None));
-    let mine = slot.clone();
-    let prev = panic::take_hook();
-    panic::set_hook(Box::new(move |info| {
-        if std::thread::current().name() != Some(WORKER) {
-            prev(info);
-            return;
-        }
-        let loc = info
-            .location()
-            .map(|l| format!("{}:{}", l.file(), l.line()))
-            .unwrap_or_else(|| "?".into());
-        let msg = if let Some(s) = info.payload().downcast_ref::<&str>() {
-            (*s).to_string()
-        } else if let Some(s) = info.payload().downcast_ref::<String>() {
-            s.clone()
-        } else {
-            "non-string panic payload".into()
-        };
-        if let Ok(mut g) = mine.lock() {
-            *g = Some((loc, msg));
-        }
-    }));
-    slot
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let prev = panic::take_hook();
+        panic::set_hook(Box::new(move |info| {
+            if std::thread::current().name() != Some(WORKER) {
+                prev(info);
+                return;
+            }
+            let loc = info
+                .location()
+                .map(|l| format!("{}:{}", l.file(), l.line()))
+                .unwrap_or_else(|| "?".into());
+            let msg = if let Some(s) = info.payload().downcast_ref::<&str>() {
+                (*s).to_string()
+            } else if let Some(s) = info.payload().downcast_ref::<String>() {
+                s.clone()
+            } else {
+                "non-string panic payload".into()
+            };
+            // The slot may be gone if the thread is being torn down: then nothing is recorded.
+            let _ = LAST_PANIC.try_with(|s| {
+                if let Ok(mut g) = s.try_borrow_mut() {
+                    *g = Some((loc, msg));
+                }
+            });
+        }));
+    });
+    PanicSlot(())
 }
 
 /// Limits that keep one case cheap.
@@ -414,26 +440,20 @@ pub fn check_case(
     limits: Limits,
     slot: &PanicSlot,
 ) -> Outcome {
-    if let Ok(mut g) = slot.lock() {
-        *g = None;
-    }
+    slot.clear();
     let r = panic::catch_unwind(AssertUnwindSafe(|| {
         check_inner(text, base_dir, run, limits)
     }));
     match r {
         Ok(o) => o,
         Err(payload) => {
-            let (loc, msg) = slot
-                .lock()
-                .ok()
-                .and_then(|mut g| g.take())
-                .unwrap_or_else(|| {
-                    let m = payload
-                        .downcast_ref::<&str>()
-                        .map(|s| s.to_string())
-                        .or_else(|| payload.downcast_ref::<String>().cloned());
-                    ("?".into(), m.unwrap_or_default())
-                });
+            let (loc, msg) = slot.take().unwrap_or_else(|| {
+                let m = payload
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| payload.downcast_ref::<String>().cloned());
+                ("?".into(), m.unwrap_or_default())
+            });
             Outcome::Panic {
                 signature: format!("{loc}: {}", blank_numbers(&msg)),
                 message: format!("panicked at {loc}: {msg}"),

@@ -241,10 +241,7 @@ fn checker_recognizes_good_and_bad() {
         .spawn(move || {
             let _ = &slot;
             let r = std::panic::catch_unwind(|| panic!("boom"));
-            (
-                r.is_err(),
-                slot.lock().map(|g| g.clone()).unwrap_or_default(),
-            )
+            (r.is_err(), slot.take())
         })
         .expect("spawn")
         .join()
@@ -255,6 +252,29 @@ fn checker_recognizes_good_and_bad() {
         loc.contains("fuzz_model.rs") && msg == "boom",
         "{loc}: {msg}"
     );
+}
+
+/// Tests of this binary run in parallel, each installing the hook: a second install must not
+/// take the panics of the first one's worker (on main the later hook wrote into its own slot,
+/// and `checker_recognizes_good_and_bad` failed now and then).
+#[test]
+fn a_second_install_leaves_the_first_workers_panics_alone() {
+    let first = harness::install_hook();
+    let second = harness::install_hook();
+    let worker = |slot: harness::PanicSlot, what: &'static str| {
+        std::thread::Builder::new()
+            .name(harness::WORKER.into())
+            .spawn(move || {
+                let r = std::panic::catch_unwind(|| panic!("{what}"));
+                (r.is_err(), slot.take())
+            })
+            .expect("spawn")
+    };
+    let (a, b) = (worker(first, "one"), worker(second, "two"));
+    let (a, b) = (a.join().expect("join"), b.join().expect("join"));
+    assert!(a.0 && b.0);
+    assert_eq!(a.1.map(|(_, m)| m).as_deref(), Some("one"));
+    assert_eq!(b.1.map(|(_, m)| m).as_deref(), Some("two"));
 }
 
 fn assert_located(text: &str) -> Result<(), TestCaseError> {
