@@ -2,8 +2,9 @@
 //! Monte Carlo sweep, a journal keyed by the data files' contents too, the output folder's lock,
 //! and case lists that name a column twice.
 
+use std::io::BufRead;
 use std::path::{Path, PathBuf};
-use std::process::Output;
+use std::process::{Child, Output, Stdio};
 
 mod common;
 use common::gw;
@@ -262,14 +263,62 @@ fn a_changed_data_file_is_a_different_sweep() {
 /// A sweep into a folder another sweep is using (its lock is held, here by the test) is
 /// refused with a clear message and touches nothing; once the lock is free the same command
 /// runs to completion.
+/// Holds a sweep lock in a child process (this test binary running `hold_sweep_lock`). A lock
+/// taken in the test process itself is not released by dropping it while a parallel test is
+/// between fork and exec: the forked child shares the locked descriptor until its exec closes it,
+/// and a sweep started in that moment was refused as busy.
+struct LockHolder(Child);
+
+impl LockHolder {
+    fn new(lock: &Path) -> LockHolder {
+        let mut c = std::process::Command::new(std::env::current_exe().unwrap())
+            .args(["--exact", "hold_sweep_lock", "--ignored", "--nocapture"])
+            .env(HOLD_LOCK, lock)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let out = std::io::BufReader::new(c.stdout.take().unwrap());
+        let held = out.lines().map_while(|l| l.ok()).any(|l| l == "locked");
+        assert!(held, "the lock holder did not take {}", lock.display());
+        LockHolder(c)
+    }
+
+    /// Release the lock: the holder is gone (and its descriptor with it) when this returns.
+    fn release(self) {}
+}
+
+impl Drop for LockHolder {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// The lock file `hold_sweep_lock` locks.
+const HOLD_LOCK: &str = "GUIDEWAY_TEST_HOLD_LOCK";
+
+/// Not a test: the process behind [`LockHolder`]; holds the lock until killed or stdin closes.
+#[test]
+#[ignore = "the helper process of LockHolder"]
+fn hold_sweep_lock() {
+    let Some(path) = std::env::var_os(HOLD_LOCK) else {
+        return;
+    };
+    let f = std::fs::File::create(path).unwrap();
+    f.try_lock().unwrap();
+    println!("locked");
+    let _ = std::io::read_to_string(std::io::stdin());
+}
+
 #[test]
 fn a_second_sweep_into_a_busy_folder_is_refused() {
     let d = tempfile::tempdir().unwrap();
     let m = spring_model(d.path(), "t,f\n0,0\n1,1\n");
     let out = d.path().join("out");
     std::fs::create_dir_all(&out).unwrap();
-    let lock = std::fs::File::create(out.join("sweep.lock")).unwrap();
-    lock.try_lock().unwrap();
+    let lock = LockHolder::new(&out.join("sweep.lock"));
     let args = [
         "sweep",
         s(&m),
@@ -289,7 +338,7 @@ fn a_second_sweep_into_a_busy_folder_is_refused() {
         "{e}"
     );
     assert!(!out.join("journal.jsonl").exists());
-    drop(lock);
+    lock.release();
     let o = run(&args);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(out.join("cases.csv").exists());
