@@ -113,6 +113,121 @@ impl DormandPrince {
         };
         Ok((100.0 * h0).min(h1).min(h_max))
     }
+
+    /// The derivative at the current point into `a0` (first same as last when the history has
+    /// it) and the proposed step.
+    fn start(
+        &mut self,
+        sys: &mut dyn Dynamics,
+        state: &State,
+        h_max: f64,
+        stats: &mut Stats,
+    ) -> Result<f64, IntegratorError> {
+        let n = state.q.len();
+        let t = state.t;
+        Ok(match &state.history {
+            History::Adaptive { h, fsal: Some(a) } if a.len() == n => {
+                self.a0.copy_from_slice(a);
+                *h
+            }
+            History::Adaptive { h, .. } => {
+                sys.accel(t, &state.q, &state.v, &mut self.a0)?;
+                stats.evaluations += 1;
+                *h
+            }
+            _ => {
+                sys.accel(t, &state.q, &state.v, &mut self.a0)?;
+                stats.evaluations += 1;
+                self.kv[0].copy_from_slice(&self.a0);
+                match self.h_init {
+                    Some(h) => h,
+                    None => self.initial_step(sys, state, h_max, stats)?,
+                }
+            }
+        })
+    }
+
+    /// The stages of a step of size `h` from `state` into `kq`, `kv`; the last stage point,
+    /// the fifth-order solution (FSAL), is left in `tq`, `tv`.
+    fn stages(
+        &mut self,
+        sys: &mut dyn Dynamics,
+        state: &State,
+        h: f64,
+        stats: &mut Stats,
+    ) -> Result<(), IntegratorError> {
+        let n = state.q.len();
+        let s = self.tab.b.len();
+        self.kq[0].copy_from_slice(&state.v);
+        self.kv[0].copy_from_slice(&self.a0);
+        for i in 1..s {
+            let ai = &self.tab.a[i];
+            for j in 0..n {
+                let mut dq = 0.0;
+                let mut dv = 0.0;
+                for (l, &alj) in ai.iter().enumerate() {
+                    dq += alj * self.kq[l][j];
+                    dv += alj * self.kv[l][j];
+                }
+                self.tq[j] = state.q[j] + h * dq;
+                self.tv[j] = state.v[j] + h * dv;
+            }
+            self.kq[i].copy_from_slice(&self.tv);
+            sys.accel(
+                state.t + self.tab.c[i] * h,
+                &self.tq,
+                &self.tv,
+                &mut self.kv[i],
+            )?;
+            stats.evaluations += 1;
+        }
+        Ok(())
+    }
+
+    /// RMS norm of the embedded error estimate of the step of size `h` just staged, scaled by
+    /// the larger of the old and the new point.
+    fn error_norm(&self, state: &State, h: f64) -> f64 {
+        let n = state.q.len();
+        let s = self.tab.b.len();
+        let mut sum = 0.0;
+        for j in 0..n {
+            let (mut eq, mut ev) = (0.0, 0.0);
+            for i in 0..s {
+                eq += self.tab.e[i] * self.kq[i][j];
+                ev += self.tab.e[i] * self.kv[i][j];
+            }
+            let sq = self.atol + self.rtol * state.q[j].abs().max(self.tq[j].abs());
+            let sv = self.atol + self.rtol * state.v[j].abs().max(self.tv[j].abs());
+            sum += (h * eq / sq).powi(2) + (h * ev / sv).powi(2);
+        }
+        (sum / (2 * n).max(1) as f64).sqrt()
+    }
+
+    /// Accept the staged step: the new point at `t_new`, the next proposal and the derivative
+    /// there (first same as last).
+    fn commit(&self, state: &mut State, t_new: f64, h_next: f64) {
+        let n = state.q.len();
+        let s = self.tab.b.len();
+        state.q.copy_from_slice(&self.tq);
+        state.v.copy_from_slice(&self.tv);
+        state.t = t_new;
+        let a_new = &self.kv[s - 1];
+        match &mut state.history {
+            History::Adaptive {
+                h: hh,
+                fsal: Some(a),
+            } if a.len() == n => {
+                *hh = h_next;
+                a.copy_from_slice(a_new);
+            }
+            other => {
+                *other = History::Adaptive {
+                    h: h_next,
+                    fsal: Some(a_new.clone()),
+                }
+            }
+        }
+    }
 }
 
 impl Integrator for DormandPrince {
@@ -141,69 +256,19 @@ impl Integrator for DormandPrince {
         let n = state.q.len();
         self.resize(n);
         let t = state.t;
-        // Derivative at the current point (first same as last) and the proposed step.
-        let h_prop = match &state.history {
-            History::Adaptive { h, fsal: Some(a) } if a.len() == n => {
-                self.a0.copy_from_slice(a);
-                *h
-            }
-            History::Adaptive { h, .. } => {
-                sys.accel(t, &state.q, &state.v, &mut self.a0)?;
-                stats.evaluations += 1;
-                *h
-            }
-            _ => {
-                sys.accel(t, &state.q, &state.v, &mut self.a0)?;
-                stats.evaluations += 1;
-                self.kv[0].copy_from_slice(&self.a0);
-                match self.h_init {
-                    Some(h) => h,
-                    None => self.initial_step(sys, state, h_max, stats)?,
-                }
-            }
-        };
+        let h_prop = self.start(sys, state, h_max, stats)?;
         let h_min = self
             .h_min
             .unwrap_or(0.0)
             .max(10.0 * f64::EPSILON * t.abs().max(1.0));
         let mut h = h_prop.min(h_max);
         let mut rejected = false;
-        let s = self.tab.b.len();
         loop {
             if h < h_min && h < h_max {
                 return Err(IntegratorError::StepTooSmall { t, h_min });
             }
-            self.kq[0].copy_from_slice(&state.v);
-            self.kv[0].copy_from_slice(&self.a0);
-            for i in 1..s {
-                let ai = &self.tab.a[i];
-                for j in 0..n {
-                    let mut dq = 0.0;
-                    let mut dv = 0.0;
-                    for (l, &alj) in ai.iter().enumerate() {
-                        dq += alj * self.kq[l][j];
-                        dv += alj * self.kv[l][j];
-                    }
-                    self.tq[j] = state.q[j] + h * dq;
-                    self.tv[j] = state.v[j] + h * dv;
-                }
-                self.kq[i].copy_from_slice(&self.tv);
-                sys.accel(t + self.tab.c[i] * h, &self.tq, &self.tv, &mut self.kv[i])?;
-                stats.evaluations += 1;
-            }
-            // The last stage point is the fifth-order solution (FSAL): it is in tq, tv.
-            let mut sum = 0.0;
-            for j in 0..n {
-                let (mut eq, mut ev) = (0.0, 0.0);
-                for i in 0..s {
-                    eq += self.tab.e[i] * self.kq[i][j];
-                    ev += self.tab.e[i] * self.kv[i][j];
-                }
-                let sq = self.atol + self.rtol * state.q[j].abs().max(self.tq[j].abs());
-                let sv = self.atol + self.rtol * state.v[j].abs().max(self.tv[j].abs());
-                sum += (h * eq / sq).powi(2) + (h * ev / sv).powi(2);
-            }
-            let err = (sum / (2 * n).max(1) as f64).sqrt();
+            self.stages(sys, state, h, stats)?;
+            let err = self.error_norm(state, h);
             if !err.is_finite() {
                 // A stage blew up: shrink hard and retry.
                 stats.rejected += 1;
@@ -217,36 +282,8 @@ impl Integrator for DormandPrince {
                 SAFETY * err.powf(-0.2)
             };
             if err <= 1.0 {
-                let mut fac = fac.clamp(FAC_MIN, FAC_MAX);
-                if rejected {
-                    fac = fac.min(1.0);
-                }
-                let mut h_next = h * fac;
-                if h >= h_max && !rejected && h_prop > h {
-                    // The step was cut by h_max (an event, a communication point), not by the
-                    // error: keep the earlier proposal.
-                    h_next = h_next.max(h_prop);
-                }
-                // Commit.
-                state.q.copy_from_slice(&self.tq);
-                state.v.copy_from_slice(&self.tv);
-                state.t = t + h;
-                let a_new = &self.kv[s - 1];
-                match &mut state.history {
-                    History::Adaptive {
-                        h: hh,
-                        fsal: Some(a),
-                    } if a.len() == n => {
-                        *hh = h_next;
-                        a.copy_from_slice(a_new);
-                    }
-                    other => {
-                        *other = History::Adaptive {
-                            h: h_next,
-                            fsal: Some(a_new.clone()),
-                        }
-                    }
-                }
+                let h_next = next_step(h, fac, rejected, h_max, h_prop);
+                self.commit(state, t + h, h_next);
                 stats.steps += 1;
                 return Ok(h);
             }
@@ -255,4 +292,19 @@ impl Integrator for DormandPrince {
             h *= fac.clamp(FAC_MIN, 1.0);
         }
     }
+}
+
+/// Step-size control after an accepted step of size `h` with controller factor `fac`.
+fn next_step(h: f64, fac: f64, rejected: bool, h_max: f64, h_prop: f64) -> f64 {
+    let mut fac = fac.clamp(FAC_MIN, FAC_MAX);
+    if rejected {
+        fac = fac.min(1.0);
+    }
+    let mut h_next = h * fac;
+    if h >= h_max && !rejected && h_prop > h {
+        // The step was cut by h_max (an event, a communication point), not by the
+        // error: keep the earlier proposal.
+        h_next = h_next.max(h_prop);
+    }
+    h_next
 }

@@ -386,19 +386,11 @@ fn measure(q: &[f64], v: &[f64], h: f64, skip: usize) -> (f64, f64) {
     (period, decay)
 }
 
-/// Period error and algorithmic damping of the structural methods against their amplification
-/// matrices: the measured period (from zero crossings over about 100 periods) and the measured
-/// per-step decay agree with the principal eigenvalue `rho exp(i w_bar h)` of the matrix derived
-/// by hand. Tolerances: the cubic interpolation errs by about `(w h)^4 / 24` (relative, of a
-/// step in time and of |v|) at each end crossing; spread over the `N` steps between the first
-/// and last crossing that is `(w h)^4 / (12 N)` in period ratio and in per-step decay (4e-6 at
-/// `w h = 0.5`, 1e-9 at 0.1; floor 1e-9 for rounding). The trajectory itself must follow `A^n x0` to 1e-8 (Newton
-/// tolerance and finite-difference Jacobian, accumulated over the run).
-#[test]
-fn period_error_and_damping_match_amplification_matrix() {
-    let w = 2.0 * PI;
+/// The methods of [`period_error_and_damping_match_amplification_matrix`], each with the
+/// (gamma, beta, alpha_m, alpha_f) its amplification matrix is derived from.
+fn amplification_cases() -> Vec<(Method, f64, f64, f64, f64)> {
     let ga = super::generalized_alpha::params;
-    let cases: Vec<(Method, f64, f64, f64, f64)> = vec![
+    let mut cases: Vec<(Method, f64, f64, f64, f64)> = vec![
         (Method::Trapezoid, 0.5, 0.25, 0.0, 0.0),
         (
             Method::Newmark {
@@ -459,7 +451,6 @@ fn period_error_and_damping_match_amplification_matrix() {
     ];
     // HHT from Hilber, Hughes and Taylor's own parameters (not from `hht::params`):
     // gamma = (1 - 2 alpha)/2, beta = (1 - alpha)^2/4, forces weighted by 1 + alpha at n+1.
-    let mut cases = cases;
     for alpha in [-0.05, -0.15, -0.3, -1.0 / 3.0] {
         cases.push((
             Method::Hht { alpha },
@@ -469,7 +460,21 @@ fn period_error_and_damping_match_amplification_matrix() {
             -alpha,
         ));
     }
-    for (method, gamma, beta, am, af) in cases {
+    cases
+}
+
+/// Period error and algorithmic damping of the structural methods against their amplification
+/// matrices: the measured period (from zero crossings over about 100 periods) and the measured
+/// per-step decay agree with the principal eigenvalue `rho exp(i w_bar h)` of the matrix derived
+/// by hand. Tolerances: the cubic interpolation errs by about `(w h)^4 / 24` (relative, of a
+/// step in time and of |v|) at each end crossing; spread over the `N` steps between the first
+/// and last crossing that is `(w h)^4 / (12 N)` in period ratio and in per-step decay (4e-6 at
+/// `w h = 0.5`, 1e-9 at 0.1; floor 1e-9 for rounding). The trajectory itself must follow `A^n x0` to 1e-8 (Newton
+/// tolerance and finite-difference Jacobian, accumulated over the run).
+#[test]
+fn period_error_and_damping_match_amplification_matrix() {
+    let w = 2.0 * PI;
+    for (method, gamma, beta, am, af) in amplification_cases() {
         for wh in [0.1, 0.5] {
             let h = wh / w;
             let a = amplification(gamma, beta, am, af, w, h);
