@@ -1,5 +1,7 @@
 //! The sweep layer's errors: its command-line arguments, case lists, journal and lock.
 
+use crate::error::Error;
+use crate::model::path::PathError;
 use std::path::PathBuf;
 use thiserror::Error;
 
@@ -59,7 +61,7 @@ pub enum SweepError {
     Parameter { path: String, message: String },
     /// The model with the sweep's settings (outputs cut to the metric channels) cannot be made.
     #[error("{0}")]
-    CaseModel(String),
+    CaseModel(Box<CaseError>),
     #[error("cannot start worker threads: {0}")]
     Threads(String),
     #[error("journal lock poisoned")]
@@ -75,6 +77,42 @@ pub enum SweepError {
         .lock.display()
     )]
     Busy { out: PathBuf, lock: PathBuf },
+}
+
+/// Why one case failed. Its text is the case's error in the journal and in cases.csv: the
+/// journal stores the text only (an old journal resumes unchanged).
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum CaseError {
+    #[error("parameter {path} = {value}: {source}")]
+    Parameter {
+        path: String,
+        value: f64,
+        source: PathError,
+    },
+    #[error("seed {path} = {seed}: {source}")]
+    Seed {
+        path: String,
+        seed: u64,
+        source: PathError,
+    },
+    #[error("the model is not a JSON object")]
+    NotAnObject,
+    /// The case's model does not load, or its run fails.
+    #[error("{0}")]
+    Model(Box<Error>),
+    #[error("{metric}: channel \"{channel}\" was not recorded")]
+    NotRecorded { metric: String, channel: String },
+    #[error("{0}")]
+    Metric(#[from] MetricError),
+    /// A panic inside the case, caught so that the other cases go on.
+    #[error("internal error (panic): {0}")]
+    Panic(String),
+}
+
+impl From<Error> for CaseError {
+    fn from(e: Error) -> Self {
+        CaseError::Model(Box::new(e))
+    }
 }
 
 /// A metric that cannot be evaluated on a case's samples (recorded as the case's error).
@@ -102,7 +140,6 @@ pub enum MetricError {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::error::Error;
     use crate::sweep::{CaseSource, Metric, ParamSpec, Seeds};
 
     #[test]
@@ -160,6 +197,41 @@ mod tests {
                 "--base-seed {} + --seeds 2: the last seed overflows a 64-bit integer",
                 u64::MAX
             )
+        );
+    }
+
+    #[test]
+    fn case_failures_are_typed_and_journaled_as_before() {
+        // The journal keeps a case's error as text: the text is what journals held before.
+        let base = serde_json::json!({"elements": [{"k": 1.0}]});
+        let case = |values: Vec<f64>, seed| crate::sweep::Case {
+            id: 0,
+            point: 0,
+            values,
+            seed,
+        };
+        let paths = ["elements.x.k".to_string()];
+        let e =
+            crate::sweep::case_model(&base, &paths, &case(vec![2.0], None), &[], &[]).unwrap_err();
+        assert!(
+            matches!(&e, CaseError::Parameter { value, .. } if *value == 2.0),
+            "{e:?}"
+        );
+        assert!(
+            e.to_string().starts_with("parameter elements.x.k = 2: "),
+            "{e}"
+        );
+        let e =
+            crate::sweep::case_model(&base, &[], &case(vec![], Some(7)), &paths, &[]).unwrap_err();
+        assert!(matches!(&e, CaseError::Seed { seed: 7, .. }), "{e:?}");
+        assert!(e.to_string().starts_with("seed elements.x.k = 7: "), "{e}");
+        let e =
+            crate::sweep::case_model(&serde_json::json!([1]), &[], &case(vec![], None), &[], &[])
+                .unwrap_err();
+        assert_eq!(e.to_string(), "the model is not a JSON object");
+        assert_eq!(
+            CaseError::Panic("boom".into()).to_string(),
+            "internal error (panic): boom"
         );
     }
 

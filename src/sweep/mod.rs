@@ -19,7 +19,7 @@ pub mod report;
 
 use crate::error::{Error, Result};
 use crate::sim::Simulation;
-pub use error::{MetricError, SweepError};
+pub use error::{CaseError, MetricError, SweepError};
 pub use grid::{Case, CaseSource, ParamSpec, Seeds};
 pub use journal::Entry;
 pub use metric::Metric;
@@ -334,7 +334,8 @@ fn probe_simulation(spec: &SweepSpec, base: &Value, channels: &[String]) -> Resu
         values: Vec::new(),
         seed: None,
     };
-    let v = case_model(base, &[], &probe, &[], channels).map_err(SweepError::CaseModel)?;
+    let v = case_model(base, &[], &probe, &[], channels)
+        .map_err(|e| SweepError::CaseModel(Box::new(e)))?;
     Simulation::from_json_str(&v.to_string(), &spec.base_dir, &spec.model_label)
 }
 
@@ -345,22 +346,30 @@ fn case_model(
     case: &Case,
     seed_paths: &[String],
     channels: &[String],
-) -> std::result::Result<Value, String> {
+) -> std::result::Result<Value, CaseError> {
     let mut v = base.clone();
     for (p, &x) in paths.iter().zip(&case.values) {
-        crate::model::path::set_number(&mut v, p, x)
-            .map_err(|e| format!("parameter {p} = {x}: {e}"))?;
+        crate::model::path::set_number(&mut v, p, x).map_err(|source| CaseError::Parameter {
+            path: p.clone(),
+            value: x,
+            source,
+        })?;
     }
     if let Some(s) = case.seed {
         for p in seed_paths {
-            crate::model::path::set_number(&mut v, p, s as f64)
-                .map_err(|e| format!("seed {p} = {s}: {e}"))?;
+            crate::model::path::set_number(&mut v, p, s as f64).map_err(|source| {
+                CaseError::Seed {
+                    path: p.clone(),
+                    seed: s,
+                    source,
+                }
+            })?;
         }
     }
     // Only the metric channels are recorded: the sweep keeps no time histories.
     let outputs = v
         .as_object_mut()
-        .ok_or("the model is not a JSON object")?
+        .ok_or(CaseError::NotAnObject)?
         .entry("outputs")
         .or_insert_with(|| serde_json::json!({}));
     if let Some(o) = outputs.as_object_mut() {
@@ -380,42 +389,21 @@ fn run_case(
     case: &Case,
 ) -> Entry {
     let started = std::time::Instant::now();
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(
-        || -> std::result::Result<Vec<Option<f64>>, String> {
-            let v = case_model(base, paths, case, seed_paths, channels)?;
-            let mut sim =
-                Simulation::from_json_str(&v.to_string(), &spec.base_dir, &spec.model_label)
-                    .map_err(|e| e.to_string())?;
-            let rec = sim.run(|_| {}).map_err(|e| e.to_string())?;
-            let to_m = crate::units::unit_of(sim.units(), crate::units::Quantity::Length).factor;
-            spec.metrics
-                .iter()
-                .map(|m| {
-                    let col = rec.column(&m.channel).ok_or_else(|| {
-                        format!("{}: channel \"{}\" was not recorded", m.text, m.channel)
-                    })?;
-                    let x = m
-                        .eval_in(&rec.time, &col, to_m)
-                        .map_err(|e| e.to_string())?;
-                    Ok(x.is_finite().then_some(x))
-                })
-                .collect()
-        },
-    ));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        case_metrics(spec, base, paths, seed_paths, channels, case)
+    }))
+    .unwrap_or_else(|p| {
+        let msg = p
+            .downcast_ref::<String>()
+            .cloned()
+            .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_default();
+        Err(CaseError::Panic(msg))
+    });
     let (metrics, error) = match result {
-        Ok(Ok(m)) => (m, None),
-        Ok(Err(e)) => (vec![None; spec.metrics.len()], Some(e)),
-        Err(p) => {
-            let msg = p
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_default();
-            (
-                vec![None; spec.metrics.len()],
-                Some(format!("internal error (panic): {msg}")),
-            )
-        }
+        Ok(m) => (m, None),
+        // The journal boundary: a case's error is stored as its text.
+        Err(e) => (vec![None; spec.metrics.len()], Some(e.to_string())),
     };
     Entry {
         case: case.id,
@@ -425,6 +413,34 @@ fn run_case(
         error,
         seconds: started.elapsed().as_secs_f64(),
     }
+}
+
+/// One case's metrics (`None` where not finite).
+fn case_metrics(
+    spec: &SweepSpec,
+    base: &Value,
+    paths: &[String],
+    seed_paths: &[String],
+    channels: &[String],
+    case: &Case,
+) -> std::result::Result<Vec<Option<f64>>, CaseError> {
+    let v = case_model(base, paths, case, seed_paths, channels)?;
+    let mut sim = Simulation::from_json_str(&v.to_string(), &spec.base_dir, &spec.model_label)?;
+    let rec = sim.run(|_| {})?;
+    let to_m = crate::units::unit_of(sim.units(), crate::units::Quantity::Length).factor;
+    spec.metrics
+        .iter()
+        .map(|m| {
+            let col = rec
+                .column(&m.channel)
+                .ok_or_else(|| CaseError::NotRecorded {
+                    metric: m.text.clone(),
+                    channel: m.channel.clone(),
+                })?;
+            let x = m.eval_in(&rec.time, &col, to_m)?;
+            Ok(x.is_finite().then_some(x))
+        })
+        .collect()
 }
 
 /// Paths `roughness.<name>.seed` of every roughness entry that has a `seed` key.
