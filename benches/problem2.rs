@@ -250,8 +250,12 @@ fn rhs_rate(calls: usize, repeats: usize) -> BenchResult<(f64, f64, usize)> {
     let mut a = vec![0.0; n];
     // A system of its own, built from the same model as the simulation builds its own (which is
     // not public API to mutate).
-    let mut sys =
-        guideway::system::System::build(sim.model(), &examples_dir(), "problem2 (bench)")?;
+    let mut sys = guideway::system::System::build(
+        sim.model(),
+        sim.elements(),
+        &examples_dir(),
+        "problem2 (bench)",
+    )?;
     let mut fixed = Vec::new();
     let mut moving = Vec::new();
     for _ in 0..repeats {

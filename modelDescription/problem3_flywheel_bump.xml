@@ -2,9 +2,6 @@
 <fmiModelDescription fmiVersion="2.0" modelName="APLDYN problem 3: flywheel-powered family car over a 3.5-in bump at 45 mph (5 kWh rotor, 30,000 rpm, vertical spin axis)" guid="{2166bbf3-6392-384a-7a8c-5ee4eea6de09}" description="APLDYN problem 3: flywheel-powered family car over a 3.5-in bump at 45 mph (5 kWh rotor, 30,000 rpm, vertical spin axis)" generationTool="guideway 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="problem3_flywheel_bump" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
-    <Unit name="1">
-      <BaseUnit/>
-    </Unit>
     <Unit name="in">
       <BaseUnit m="1" factor="0.0254"/>
     </Unit>
@@ -17,19 +14,22 @@
     <Unit name="rad">
       <BaseUnit rad="1"/>
     </Unit>
+    <Unit name="rev/min">
+      <BaseUnit s="-1" rad="1" factor="0.10471975511965977"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Angle">
       <Real quantity="Angle" unit="rad"/>
-    </SimpleType>
-    <SimpleType name="Dimensionless">
-      <Real quantity="Dimensionless" unit="1"/>
     </SimpleType>
     <SimpleType name="Force">
       <Real quantity="Force" unit="lbf"/>
     </SimpleType>
     <SimpleType name="Length">
       <Real quantity="Length" unit="in"/>
+    </SimpleType>
+    <SimpleType name="RotationalSpeed">
+      <Real quantity="RotationalSpeed" unit="rev/min"/>
     </SimpleType>
     <SimpleType name="Velocity">
       <Real quantity="Velocity" unit="in/s"/>
@@ -46,7 +46,7 @@
   <DefaultExperiment startTime="0.0" stopTime="2.5" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="spin_rpm" valueReference="0" description="flywheel speed" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Dimensionless" unit="1" start="30000.0"/>
+      <Real declaredType="RotationalSpeed" unit="rev/min" start="30000.0"/>
     </ScalarVariable>
     <ScalarVariable name="speed" valueReference="1" description="vehicle speed" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Velocity" unit="in/s" start="792.0"/>

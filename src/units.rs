@@ -51,7 +51,13 @@ pub enum Quantity {
     Time,
     Frequency,
     AngularVelocity,
+    /// A spin rate stated in revolutions per minute (rotor `spin_rpm`).
+    RotationalSpeed,
     Length,
+    /// A length always stated in metres, whatever the unit system (random roughness bands).
+    LengthSi,
+    /// Radians per unit length (sine roughness in x).
+    Wavenumber,
     Velocity,
     Acceleration,
     Jerk,
@@ -70,6 +76,12 @@ pub enum Quantity {
     Damping,
     RotationalDamping,
     BendingStiffness,
+    /// Torsional rigidity GJ: moment times length per radian.
+    TorsionalRigidity,
+    /// Polar mass moment of inertia per unit length (rho Ip): mass times length.
+    PolarMassPerLength,
+    /// Force per radian (tire cornering stiffness).
+    CorneringStiffness,
     /// A generalized coordinate (modal amplitude): its unit is the system's length.
     Generalized,
     /// Vibration dose value (ISO 2631-1): length / time^1.75.
@@ -124,11 +136,16 @@ pub fn unit_of(system: UnitSystem, q: Quantity) -> UnitDef {
         Time => u("s", 0, 0, 1, 0, 1.0),
         Frequency => u("Hz", 0, 0, -1, 0, 1.0),
         AngularVelocity => u("rad/s", 0, 0, -1, 1, 1.0),
+        // FMI 2.0 2.2.2: value in the base unit = factor * value + offset; 1 rev/min = 2 pi/60 rad/s.
+        RotationalSpeed => u("rev/min", 0, 0, -1, 1, std::f64::consts::PI / 30.0),
         Angle => u("rad", 0, 0, 0, 1, 1.0),
         AngularAcceleration => u("rad/s2", 0, 0, -2, 1, 1.0),
         AngularJerk => u("rad/s3", 0, 0, -3, 1, 1.0),
         Length | Generalized if si => u("m", 0, 1, 0, 0, 1.0),
         Length | Generalized => u("in", 0, 1, 0, 0, IN),
+        LengthSi => u("m", 0, 1, 0, 0, 1.0),
+        Wavenumber if si => u("rad/m", 0, -1, 0, 1, 1.0),
+        Wavenumber => u("rad/in", 0, -1, 0, 1, 1.0 / IN),
         Velocity if si => u("m/s", 0, 1, -1, 0, 1.0),
         Velocity => u("in/s", 0, 1, -1, 0, IN),
         Acceleration if si => u("m/s2", 0, 1, -2, 0, 1.0),
@@ -159,6 +176,12 @@ pub fn unit_of(system: UnitSystem, q: Quantity) -> UnitDef {
         RotationalDamping => u("lbf.in.s/rad", 1, 2, -1, -1, LBF * IN),
         BendingStiffness if si => u("N.m2", 1, 3, -2, 0, 1.0),
         BendingStiffness => u("lbf.in2", 1, 3, -2, 0, LBF * IN * IN),
+        TorsionalRigidity if si => u("N.m2/rad", 1, 3, -2, -1, 1.0),
+        TorsionalRigidity => u("lbf.in2/rad", 1, 3, -2, -1, LBF * IN * IN),
+        PolarMassPerLength if si => u("kg.m", 1, 1, 0, 0, 1.0),
+        PolarMassPerLength => u("lbf.s2", 1, 1, 0, 0, LBF),
+        CorneringStiffness if si => u("N/rad", 1, 1, -2, -1, 1.0),
+        CorneringStiffness => u("lbf/rad", 1, 1, -2, -1, LBF),
         VibrationDose if si => by_name("m/s1.75", 1.0),
         VibrationDose => by_name("in/s1.75", IN),
         AngularVibrationDose => by_name("rad/s1.75", 1.0),

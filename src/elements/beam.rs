@@ -16,12 +16,11 @@
 //! `-K u - beta K u'` (stiffness-proportional damping) and, in plane xz with gravity on, the
 //! consistent load of its own weight.
 
-use super::{non_negative, parse, positive, BuildCtx, ChannelSpec, Element, EvalCtx};
+use super::{non_negative, positive, BuildCtx, ChannelSpec, Element, ElementSpec, EvalCtx};
 use crate::error::ModelError;
 use crate::units::Quantity;
 use schemars::JsonSchema;
 use serde::Deserialize;
-use serde_json::Value;
 
 /// Bending plane of a beam element.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema, Default)]
@@ -122,14 +121,36 @@ fn end_dofs(
 }
 
 /// Build a `beam` from its parameters.
-pub fn build(
-    v: &Value,
+/// Parse and build from JSON (the unit tests below).
+#[cfg(test)]
+pub(crate) fn build(
+    v: &serde_json::Value,
     name: &str,
     ctx: &BuildCtx,
     path: &str,
 ) -> Result<Box<dyn Element>, ModelError> {
-    let p: BeamParams = parse(v, ctx.file, path)?;
-    Ok(Box::new(Beam::new(&p, name, ctx, path)?))
+    super::build_value::<BeamParams>(v, name, ctx, path)
+}
+
+impl ElementSpec for BeamParams {
+    fn build(
+        &self,
+        name: &str,
+        ctx: &BuildCtx,
+        path: &str,
+    ) -> Result<Box<dyn Element>, ModelError> {
+        let p = self;
+        Ok(Box::new(Beam::new(&p, name, ctx, path)?))
+    }
+    fn quantity(&self, field: &str, _index: &[usize]) -> Option<Quantity> {
+        match field {
+            "length" => Some(Quantity::Length),
+            "EI" => Some(Quantity::BendingStiffness),
+            "mass_per_length" => Some(Quantity::MassPerLength),
+            "damping_beta" => Some(Quantity::Time),
+            _ => None,
+        }
+    }
 }
 
 impl Beam {

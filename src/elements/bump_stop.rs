@@ -12,11 +12,11 @@
 //! and T = 0 otherwise. `side` selects which stops exist (default both).
 
 use super::connector::{Connector, OneSided, OneSidedLaw};
-use super::{non_negative, parse, positive, BuildCtx, Element, Point};
+use super::{non_negative, positive, BuildCtx, Element, ElementSpec, Point};
 use crate::error::ModelError;
+use crate::units::Quantity;
 use schemars::JsonSchema;
 use serde::Deserialize;
-use serde_json::Value;
 
 /// Which side(s) of the clearance have a stop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema, Default)]
@@ -73,24 +73,40 @@ pub fn schema() -> schemars::Schema {
 }
 
 /// Build a `bump_stop` from its parameters.
-pub fn build(
-    v: &Value,
+/// Parse and build from JSON (the unit tests below).
+#[cfg(test)]
+pub(crate) fn build(
+    v: &serde_json::Value,
     name: &str,
     ctx: &BuildCtx,
     path: &str,
 ) -> Result<Box<dyn Element>, ModelError> {
-    let p: BumpStopParams = parse(v, ctx.file, path)?;
-    let gap = non_negative(ctx.file, &format!("{path}.gap"), p.gap)?;
-    let k = positive(ctx.file, &format!("{path}.k"), p.k)?;
-    let c = non_negative(ctx.file, &format!("{path}.c"), p.c)?;
-    let conn = Connector::new(ctx, &p.a, &p.b, &p.direction, name, path)?;
-    let law = BumpStopLaw {
-        gap,
-        k,
-        c,
-        side: p.side,
-    };
-    Ok(Box::new(BumpStop { conn, law }))
+    super::build_value::<BumpStopParams>(v, name, ctx, path)
+}
+
+impl ElementSpec for BumpStopParams {
+    fn build(
+        &self,
+        name: &str,
+        ctx: &BuildCtx,
+        path: &str,
+    ) -> Result<Box<dyn Element>, ModelError> {
+        let p = self;
+        let gap = non_negative(ctx.file, &format!("{path}.gap"), p.gap)?;
+        let k = positive(ctx.file, &format!("{path}.k"), p.k)?;
+        let c = non_negative(ctx.file, &format!("{path}.c"), p.c)?;
+        let conn = Connector::new(ctx, &p.a, &p.b, &p.direction, name, path)?;
+        let law = BumpStopLaw {
+            gap,
+            k,
+            c,
+            side: p.side,
+        };
+        Ok(Box::new(BumpStop { conn, law }))
+    }
+    fn quantity(&self, field: &str, _index: &[usize]) -> Option<Quantity> {
+        super::connector::parameter_quantity(&self.direction, field)
+    }
 }
 
 impl OneSidedLaw for BumpStopLaw {

@@ -141,6 +141,22 @@ pub fn extension(
     Ok(lin)
 }
 
+/// The quantity of a two-ended element's parameter `field` along `direction` (rx, ry, rz
+/// torsional, else translational): the attachment points' offsets, k, c, preloads and gaps.
+pub fn parameter_quantity(direction: &str, field: &str) -> Option<Quantity> {
+    use Quantity::*;
+    let rot = crate::dofs::is_rotation(direction);
+    let pick = |lin, ang| Some(if rot { ang } else { lin });
+    match field {
+        "a" | "b" => Some(Length),
+        "k" => pick(Stiffness, RotationalStiffness),
+        "c" => pick(Damping, RotationalDamping),
+        "preload" | "static_load" => pick(Force, Moment),
+        "gap" => pick(Length, Angle),
+        _ => None,
+    }
+}
+
 /// What every two-ended element (spring, damper, contact, bump stop, nonlinear spring and
 /// damper) holds besides its own parameters: its name, its extension `e` and whether it acts in
 /// torsion, which changes only the quantities of its channels.

@@ -15,11 +15,11 @@
 //! W / k.
 
 use super::connector::{Connector, OneSided, OneSidedLaw};
-use super::{non_negative, parse, positive, BuildCtx, Element, Point};
+use super::{non_negative, positive, BuildCtx, Element, ElementSpec, Point};
 use crate::error::ModelError;
+use crate::units::Quantity;
 use schemars::JsonSchema;
 use serde::Deserialize;
-use serde_json::Value;
 
 /// Parameters of a `contact` element.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
@@ -63,19 +63,35 @@ pub fn schema() -> schemars::Schema {
 }
 
 /// Build a `contact` from its parameters.
-pub fn build(
-    v: &Value,
+/// Parse and build from JSON (the unit tests below).
+#[cfg(test)]
+pub(crate) fn build(
+    v: &serde_json::Value,
     name: &str,
     ctx: &BuildCtx,
     path: &str,
 ) -> Result<Box<dyn Element>, ModelError> {
-    let p: ContactParams = parse(v, ctx.file, path)?;
-    let k = positive(ctx.file, &format!("{path}.k"), p.k)?;
-    let c = non_negative(ctx.file, &format!("{path}.c"), p.c)?;
-    let w = non_negative(ctx.file, &format!("{path}.static_load"), p.static_load)?;
-    let conn = Connector::new(ctx, &p.a, &p.b, &p.direction, name, path)?;
-    let law = ContactLaw { k, c, e0: w / k };
-    Ok(Box::new(Contact { conn, law }))
+    super::build_value::<ContactParams>(v, name, ctx, path)
+}
+
+impl ElementSpec for ContactParams {
+    fn build(
+        &self,
+        name: &str,
+        ctx: &BuildCtx,
+        path: &str,
+    ) -> Result<Box<dyn Element>, ModelError> {
+        let p = self;
+        let k = positive(ctx.file, &format!("{path}.k"), p.k)?;
+        let c = non_negative(ctx.file, &format!("{path}.c"), p.c)?;
+        let w = non_negative(ctx.file, &format!("{path}.static_load"), p.static_load)?;
+        let conn = Connector::new(ctx, &p.a, &p.b, &p.direction, name, path)?;
+        let law = ContactLaw { k, c, e0: w / k };
+        Ok(Box::new(Contact { conn, law }))
+    }
+    fn quantity(&self, field: &str, _index: &[usize]) -> Option<Quantity> {
+        super::connector::parameter_quantity(&self.direction, field)
+    }
 }
 
 impl OneSidedLaw for ContactLaw {

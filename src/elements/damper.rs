@@ -1,11 +1,11 @@
 //! Linear viscous damper, translational or torsional: tension `T = c e'`.
 
 use super::connector::Connector;
-use super::{parse, positive, BuildCtx, ChannelSpec, Element, EvalCtx, Point};
+use super::{positive, BuildCtx, ChannelSpec, Element, ElementSpec, EvalCtx, Point};
 use crate::error::ModelError;
+use crate::units::Quantity;
 use schemars::JsonSchema;
 use serde::Deserialize;
-use serde_json::Value;
 
 /// Parameters of a `damper` element.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
@@ -31,16 +31,32 @@ pub fn schema() -> schemars::Schema {
     super::schema_of::<DamperParams>()
 }
 
-pub fn build(
-    v: &Value,
+/// Parse and build from JSON (the unit tests below).
+#[cfg(test)]
+pub(crate) fn build(
+    v: &serde_json::Value,
     name: &str,
     ctx: &BuildCtx,
     path: &str,
 ) -> Result<Box<dyn Element>, ModelError> {
-    let p: DamperParams = parse(v, ctx.file, path)?;
-    let c = positive(ctx.file, &format!("{path}.c"), p.c)?;
-    let conn = Connector::new(ctx, &p.a, &p.b, &p.direction, name, path)?;
-    Ok(Box::new(Damper { conn, c }))
+    super::build_value::<DamperParams>(v, name, ctx, path)
+}
+
+impl ElementSpec for DamperParams {
+    fn build(
+        &self,
+        name: &str,
+        ctx: &BuildCtx,
+        path: &str,
+    ) -> Result<Box<dyn Element>, ModelError> {
+        let p = self;
+        let c = positive(ctx.file, &format!("{path}.c"), p.c)?;
+        let conn = Connector::new(ctx, &p.a, &p.b, &p.direction, name, path)?;
+        Ok(Box::new(Damper { conn, c }))
+    }
+    fn quantity(&self, field: &str, _index: &[usize]) -> Option<Quantity> {
+        super::connector::parameter_quantity(&self.direction, field)
+    }
 }
 
 impl Element for Damper {

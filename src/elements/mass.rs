@@ -1,11 +1,11 @@
 //! Rigid mass: mass on a node's translations, principal moments of inertia on its rotations,
 //! a generalized mass on generalized components. Carries its weight when gravity is on.
 
-use super::{non_negative, parse, BuildCtx, Element, EvalCtx};
+use super::{non_negative, BuildCtx, Element, ElementSpec, EvalCtx};
 use crate::error::ModelError;
+use crate::units::Quantity;
 use schemars::JsonSchema;
 use serde::Deserialize;
-use serde_json::Value;
 
 /// Parameters of a `mass` element.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
@@ -34,53 +34,73 @@ pub fn schema() -> schemars::Schema {
     super::schema_of::<MassParams>()
 }
 
-pub fn build(
-    v: &Value,
+/// Parse and build from JSON (the unit tests below).
+#[cfg(test)]
+pub(crate) fn build(
+    v: &serde_json::Value,
     name: &str,
     ctx: &BuildCtx,
     path: &str,
 ) -> Result<Box<dyn Element>, ModelError> {
-    let p: MassParams = parse(v, ctx.file, path)?;
-    let m = non_negative(ctx.file, &format!("{path}.mass"), p.mass)?;
-    for (k, &i) in p.inertia.iter().enumerate() {
-        non_negative(ctx.file, &format!("{path}.inertia[{k}]"), i)?;
-    }
-    if m == 0.0 && p.inertia.iter().all(|&i| i == 0.0) {
-        return Err(ModelError::new(
-            ctx.file,
-            format!("{path}.mass"),
-            "must be > 0 (or give an inertia), got 0",
-        ));
-    }
-    let node = ctx.dofs.node(&p.node).ok_or_else(|| {
-        ModelError::new(
-            ctx.file,
-            format!("{path}.node"),
-            format!("unknown node \"{}\"", p.node),
-        )
-    })?;
-    let mut diag = Vec::new();
-    let mut z = None;
-    for (k, c) in node.components.iter().enumerate() {
-        let i = node.first + k;
-        let value = match c.as_str() {
-            "rx" => p.inertia[0],
-            "ry" => p.inertia[1],
-            "rz" => p.inertia[2],
-            _ => m,
-        };
-        if c == "z" {
-            z = Some((i, m));
+    super::build_value::<MassParams>(v, name, ctx, path)
+}
+
+impl ElementSpec for MassParams {
+    fn build(
+        &self,
+        name: &str,
+        ctx: &BuildCtx,
+        path: &str,
+    ) -> Result<Box<dyn Element>, ModelError> {
+        let p = self;
+        let m = non_negative(ctx.file, &format!("{path}.mass"), p.mass)?;
+        for (k, &i) in p.inertia.iter().enumerate() {
+            non_negative(ctx.file, &format!("{path}.inertia[{k}]"), i)?;
         }
-        if value > 0.0 {
-            diag.push((i, value));
+        if m == 0.0 && p.inertia.iter().all(|&i| i == 0.0) {
+            return Err(ModelError::new(
+                ctx.file,
+                format!("{path}.mass"),
+                "must be > 0 (or give an inertia), got 0",
+            ));
+        }
+        let node = ctx.dofs.node(&p.node).ok_or_else(|| {
+            ModelError::new(
+                ctx.file,
+                format!("{path}.node"),
+                format!("unknown node \"{}\"", p.node),
+            )
+        })?;
+        let mut diag = Vec::new();
+        let mut z = None;
+        for (k, c) in node.components.iter().enumerate() {
+            let i = node.first + k;
+            let value = match c.as_str() {
+                "rx" => p.inertia[0],
+                "ry" => p.inertia[1],
+                "rz" => p.inertia[2],
+                _ => m,
+            };
+            if c == "z" {
+                z = Some((i, m));
+            }
+            if value > 0.0 {
+                diag.push((i, value));
+            }
+        }
+        Ok(Box::new(Mass {
+            name: name.to_string(),
+            diag,
+            z,
+        }))
+    }
+    fn quantity(&self, field: &str, _index: &[usize]) -> Option<Quantity> {
+        match field {
+            "mass" => Some(Quantity::Mass),
+            "inertia" => Some(Quantity::Inertia),
+            _ => None,
         }
     }
-    Ok(Box::new(Mass {
-        name: name.to_string(),
-        diag,
-        z,
-    }))
 }
 
 impl Element for Mass {

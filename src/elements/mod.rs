@@ -11,6 +11,7 @@ use crate::units::{Quantity, UnitSystem};
 // The model layer's checkers, tables and attachment points, under the names elements use.
 pub use crate::model::check::{finite, join_path, non_negative, parse, positive};
 pub use crate::model::{table, Point};
+use serde::de::DeserializeOwned;
 use serde_json::Value;
 
 pub mod beam;
@@ -98,33 +99,66 @@ pub struct SpanInfo {
     pub modes: Vec<usize>,
 }
 
-/// Builder signature: parameters (without `type` and `name`), name, build context, JSON path.
-pub type Builder = fn(&Value, &str, &BuildCtx, &str) -> Result<Box<dyn Element>, ModelError>;
+/// A parsed element's parameters: what the model file says, checked against the element's
+/// schema once, at load. Building it against the DOF map gives the element.
+pub trait ElementSpec: Send + Sync + std::fmt::Debug {
+    /// The element named `name` at JSON path `path` (`$.elements[3]`), its nodes resolved.
+    fn build(&self, name: &str, ctx: &BuildCtx, path: &str)
+        -> Result<Box<dyn Element>, ModelError>;
+    /// True when the element needs a forward speed > 0 (`options.speed`).
+    fn needs_forward_speed(&self) -> bool {
+        false
+    }
+    /// The quantity of the number at key `field` of the element (`k`, `inertia`, `curve`; an
+    /// index after it does not change the quantity, except where `index` says so: the column of
+    /// a table). None for a key that holds no number.
+    fn quantity(&self, field: &str, index: &[usize]) -> Option<Quantity>;
+}
+
+/// Parser signature: parameters (without `type` and `name`), model file, JSON path.
+pub type Parser = fn(&Value, &str, &str) -> Result<Box<dyn ElementSpec>, ModelError>;
 /// JSON Schema of an element's parameters.
 pub type SchemaFn = fn() -> schemars::Schema;
 
-/// Every element type: `"type"` in the model file -> builder and schema.
-pub const REGISTRY: &[(&str, Builder, SchemaFn)] = &[
-    ("mass", mass::build, mass::schema),
-    ("spring", spring::build, spring::schema),
-    ("damper", damper::build, damper::schema),
-    ("span", span::build, span::schema),
+/// The parser of the spec type `T` (a serde struct with `deny_unknown_fields`).
+pub fn parser<T: ElementSpec + DeserializeOwned + 'static>(
+    v: &Value,
+    file: &str,
+    path: &str,
+) -> Result<Box<dyn ElementSpec>, ModelError> {
+    Ok(Box::new(parse::<T>(v, file, path)?))
+}
+
+/// Every element type: `"type"` in the model file -> parser and schema.
+pub const REGISTRY: &[(&str, Parser, SchemaFn)] = &[
+    ("mass", parser::<mass::MassParams>, mass::schema),
+    ("spring", parser::<spring::SpringParams>, spring::schema),
+    ("damper", parser::<damper::DamperParams>, damper::schema),
+    ("span", parser::<span::SpanParams>, span::schema),
     (
         "nonlinear_spring",
-        nonlinear_spring::build,
+        parser::<nonlinear_spring::NonlinearSpringParams>,
         nonlinear_spring::schema,
     ),
     (
         "nonlinear_damper",
-        nonlinear_damper::build,
+        parser::<nonlinear_damper::NonlinearDamperParams>,
         nonlinear_damper::schema,
     ),
-    ("contact", contact::build, contact::schema),
-    ("bump_stop", bump_stop::build, bump_stop::schema),
-    ("tire_side_slip", tire::build, tire::schema),
-    ("rotor", rotor::build, rotor::schema),
-    ("beam", beam::build, beam::schema),
-    ("torsion_rod", torsion_rod::build, torsion_rod::schema),
+    ("contact", parser::<contact::ContactParams>, contact::schema),
+    (
+        "bump_stop",
+        parser::<bump_stop::BumpStopParams>,
+        bump_stop::schema,
+    ),
+    ("tire_side_slip", parser::<tire::TireParams>, tire::schema),
+    ("rotor", parser::<rotor::RotorParams>, rotor::schema),
+    ("beam", parser::<beam::BeamParams>, beam::schema),
+    (
+        "torsion_rod",
+        parser::<torsion_rod::TorsionRodParams>,
+        torsion_rod::schema,
+    ),
 ];
 
 /// JSON Schema of the model file, with every element type's parameters (`guideway schema`).
@@ -141,16 +175,41 @@ pub fn model_schema() -> Value {
     crate::model::schema(types)
 }
 
-/// Build one element from its JSON object at `path` (`$.elements[3]`).
-pub fn build(
+/// One element of the model file, parsed: its name (given or `{type}{index}`), JSON path and
+/// typed spec.
+#[derive(Debug)]
+pub struct ParsedElement {
+    pub name: String,
+    pub path: String,
+    pub spec: Box<dyn ElementSpec>,
+}
+
+impl ParsedElement {
+    /// The element, its nodes resolved in `ctx.dofs`.
+    pub fn build(&self, ctx: &BuildCtx) -> Result<Box<dyn Element>, ModelError> {
+        self.spec.build(&self.name, ctx, &self.path)
+    }
+}
+
+/// Parse the model's elements (`$.elements`) into their typed specs, in order.
+pub fn parse_all(elements: &[Value], file: &str) -> Result<Vec<ParsedElement>, ModelError> {
+    elements
+        .iter()
+        .enumerate()
+        .map(|(k, v)| parse_one(v, k, file, &format!("$.elements[{k}]")))
+        .collect()
+}
+
+/// Parse one element from its JSON object at `path` (`$.elements[3]`).
+pub fn parse_one(
     value: &Value,
     index: usize,
-    ctx: &BuildCtx,
+    file: &str,
     path: &str,
-) -> Result<Box<dyn Element>, ModelError> {
+) -> Result<ParsedElement, ModelError> {
     let obj = value.as_object().ok_or_else(|| {
         ModelError::new(
-            ctx.file,
+            file,
             path,
             format!("an element must be an object, got {value}"),
         )
@@ -159,28 +218,28 @@ pub fn build(
         Some(Value::String(s)) => s.as_str(),
         Some(other) => {
             return Err(ModelError::new(
-                ctx.file,
+                file,
                 format!("{path}.type"),
                 format!("must be a string, got {other}"),
             ))
         }
-        None => return Err(ModelError::new(ctx.file, path, "missing \"type\"")),
+        None => return Err(ModelError::new(file, path, "missing \"type\"")),
     };
     let name = match obj.get("name") {
         Some(Value::String(s)) => s.clone(),
         Some(other) => {
             return Err(ModelError::new(
-                ctx.file,
+                file,
                 format!("{path}.name"),
                 format!("must be a string, got {other}"),
             ))
         }
         None => format!("{ty}{index}"),
     };
-    let Some((_, builder, _)) = REGISTRY.iter().find(|(t, _, _)| *t == ty) else {
+    let Some((_, parser, _)) = REGISTRY.iter().find(|(t, _, _)| *t == ty) else {
         let known: Vec<&str> = REGISTRY.iter().map(|(t, _, _)| *t).collect();
         return Err(ModelError::new(
-            ctx.file,
+            file,
             format!("{path}.type"),
             format!(
                 "unknown element type \"{ty}\"{}; known types: {}",
@@ -192,7 +251,27 @@ pub fn build(
     let mut params = obj.clone();
     params.remove("type");
     params.remove("name");
-    builder(&Value::Object(params), &name, ctx, path)
+    let spec = parser(&Value::Object(params), file, path)?;
+    Ok(ParsedElement {
+        name,
+        path: path.to_string(),
+        spec,
+    })
+}
+
+/// An element file's parse-and-build from JSON (unit tests).
+#[cfg(test)]
+pub type Builder = fn(&Value, &str, &BuildCtx, &str) -> Result<Box<dyn Element>, ModelError>;
+
+/// Parse and build one element from its JSON (unit tests of the element files).
+#[cfg(test)]
+pub(crate) fn build_value<T: ElementSpec + DeserializeOwned>(
+    v: &Value,
+    name: &str,
+    ctx: &BuildCtx,
+    path: &str,
+) -> Result<Box<dyn Element>, ModelError> {
+    parse::<T>(v, ctx.file, path)?.build(name, ctx, path)
 }
 
 /// Two-node elements (beam, torsion rod): at least one end, and two different nodes.

@@ -5,11 +5,11 @@
 
 use super::connector::{Connector, Motion};
 use super::table::Table;
-use super::{parse, BuildCtx, ChannelSpec, Element, EvalCtx, Point};
+use super::{BuildCtx, ChannelSpec, Element, ElementSpec, EvalCtx, Point};
 use crate::error::ModelError;
+use crate::units::Quantity;
 use schemars::JsonSchema;
 use serde::Deserialize;
-use serde_json::Value;
 
 /// Parameters of a `nonlinear_damper` element.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
@@ -41,16 +41,46 @@ pub fn schema() -> schemars::Schema {
 }
 
 /// Build a `nonlinear_damper` from its parameters.
-pub fn build(
-    v: &Value,
+/// Parse and build from JSON (the unit tests below).
+#[cfg(test)]
+pub(crate) fn build(
+    v: &serde_json::Value,
     name: &str,
     ctx: &BuildCtx,
     path: &str,
 ) -> Result<Box<dyn Element>, ModelError> {
-    let p: NonlinearDamperParams = parse(v, ctx.file, path)?;
-    let curve = Table::new(&p.curve, ctx.file, &format!("{path}.curve"))?;
-    let conn = Connector::new(ctx, &p.a, &p.b, &p.direction, name, path)?;
-    Ok(Box::new(NonlinearDamper { conn, curve }))
+    super::build_value::<NonlinearDamperParams>(v, name, ctx, path)
+}
+
+impl ElementSpec for NonlinearDamperParams {
+    fn build(
+        &self,
+        name: &str,
+        ctx: &BuildCtx,
+        path: &str,
+    ) -> Result<Box<dyn Element>, ModelError> {
+        let p = self;
+        let curve = Table::new(&p.curve, ctx.file, &format!("{path}.curve"))?;
+        let conn = Connector::new(ctx, &p.a, &p.b, &p.direction, name, path)?;
+        Ok(Box::new(NonlinearDamper { conn, curve }))
+    }
+    fn quantity(&self, field: &str, index: &[usize]) -> Option<Quantity> {
+        let rot = crate::dofs::is_rotation(&self.direction);
+        match (field, index.get(1)) {
+            // [[e', T], ...]: extension rate, tension.
+            ("curve", Some(0)) => Some(if rot {
+                Quantity::AngularVelocity
+            } else {
+                Quantity::Velocity
+            }),
+            ("curve", Some(1)) => Some(if rot {
+                Quantity::Moment
+            } else {
+                Quantity::Force
+            }),
+            _ => super::connector::parameter_quantity(&self.direction, field),
+        }
+    }
 }
 
 impl Element for NonlinearDamper {

@@ -6,11 +6,11 @@
 
 use super::connector::{Connector, Motion};
 use super::table::Table;
-use super::{non_negative, parse, BuildCtx, ChannelSpec, Element, EvalCtx, Point};
+use super::{non_negative, BuildCtx, ChannelSpec, Element, ElementSpec, EvalCtx, Point};
 use crate::error::ModelError;
+use crate::units::Quantity;
 use schemars::JsonSchema;
 use serde::Deserialize;
-use serde_json::Value;
 
 /// Parameters of a `nonlinear_spring` element.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
@@ -46,17 +46,47 @@ pub fn schema() -> schemars::Schema {
 }
 
 /// Build a `nonlinear_spring` from its parameters.
-pub fn build(
-    v: &Value,
+/// Parse and build from JSON (the unit tests below).
+#[cfg(test)]
+pub(crate) fn build(
+    v: &serde_json::Value,
     name: &str,
     ctx: &BuildCtx,
     path: &str,
 ) -> Result<Box<dyn Element>, ModelError> {
-    let p: NonlinearSpringParams = parse(v, ctx.file, path)?;
-    let curve = Table::new(&p.curve, ctx.file, &format!("{path}.curve"))?;
-    let c = non_negative(ctx.file, &format!("{path}.c"), p.c)?;
-    let conn = Connector::new(ctx, &p.a, &p.b, &p.direction, name, path)?;
-    Ok(Box::new(NonlinearSpring { conn, curve, c }))
+    super::build_value::<NonlinearSpringParams>(v, name, ctx, path)
+}
+
+impl ElementSpec for NonlinearSpringParams {
+    fn build(
+        &self,
+        name: &str,
+        ctx: &BuildCtx,
+        path: &str,
+    ) -> Result<Box<dyn Element>, ModelError> {
+        let p = self;
+        let curve = Table::new(&p.curve, ctx.file, &format!("{path}.curve"))?;
+        let c = non_negative(ctx.file, &format!("{path}.c"), p.c)?;
+        let conn = Connector::new(ctx, &p.a, &p.b, &p.direction, name, path)?;
+        Ok(Box::new(NonlinearSpring { conn, curve, c }))
+    }
+    fn quantity(&self, field: &str, index: &[usize]) -> Option<Quantity> {
+        let rot = crate::dofs::is_rotation(&self.direction);
+        match (field, index.get(1)) {
+            // [[e, T], ...]: extension, tension.
+            ("curve", Some(0)) => Some(if rot {
+                Quantity::Angle
+            } else {
+                Quantity::Length
+            }),
+            ("curve", Some(1)) => Some(if rot {
+                Quantity::Moment
+            } else {
+                Quantity::Force
+            }),
+            _ => super::connector::parameter_quantity(&self.direction, field),
+        }
+    }
 }
 
 impl Element for NonlinearSpring {

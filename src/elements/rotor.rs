@@ -8,12 +8,11 @@
 //! into roll, a longitudinal (x) one pitch into yaw. The rotor's own mass and inertia belong in a
 //! `mass` element on the same node; this element adds only the gyroscopic moment.
 
-use super::{finite, parse, positive, BuildCtx, ChannelSpec, Element, EvalCtx};
+use super::{finite, positive, BuildCtx, ChannelSpec, Element, ElementSpec, EvalCtx};
 use crate::error::ModelError;
 use crate::units::Quantity;
 use schemars::JsonSchema;
 use serde::Deserialize;
-use serde_json::Value;
 
 /// Body-fixed spin axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
@@ -61,75 +60,96 @@ pub fn schema() -> schemars::Schema {
 }
 
 /// Build a `rotor` from its parameters.
-pub fn build(
-    v: &Value,
+/// Parse and build from JSON (the unit tests below).
+#[cfg(test)]
+pub(crate) fn build(
+    v: &serde_json::Value,
     name: &str,
     ctx: &BuildCtx,
     path: &str,
 ) -> Result<Box<dyn Element>, ModelError> {
-    let p: RotorParams = parse(v, ctx.file, path)?;
-    let j = positive(ctx.file, &format!("{path}.polar_inertia"), p.polar_inertia)?;
-    let omega = match (p.spin, p.spin_rpm) {
-        (Some(w), None) => finite(ctx.file, &format!("{path}.spin"), w)?,
-        (None, Some(n)) => {
-            finite(ctx.file, &format!("{path}.spin_rpm"), n)? * std::f64::consts::PI / 30.0
-        }
-        (Some(w), Some(n)) => {
-            return Err(ModelError::new(
-                ctx.file,
-                format!("{path}.spin_rpm"),
-                format!("give either \"spin\" ({w} rad/s) or \"spin_rpm\" ({n}), not both"),
-            ))
-        }
-        (None, None) => {
-            return Err(ModelError::new(
-                ctx.file,
-                path,
-                "missing the spin rate: give \"spin\" (rad/s) or \"spin_rpm\"",
-            ))
-        }
-    };
-    let node = ctx.dofs.node(&p.node).ok_or_else(|| {
-        ModelError::new(
-            ctx.file,
-            format!("{path}.node"),
-            format!("unknown node \"{}\"", p.node),
-        )
-    })?;
-    // (p, q) cyclic: x -> (ry, rz), y -> (rz, rx), z -> (rx, ry); -w x H = H (-w_q, w_p) on (p, q).
-    let labels = match p.axis {
-        Axis::X => ["ry", "rz"],
-        Axis::Y => ["rz", "rx"],
-        Axis::Z => ["rx", "ry"],
-    };
-    let idx = |c: &str| {
-        ctx.dofs.index(&p.node, c).ok_or_else(|| {
+    super::build_value::<RotorParams>(v, name, ctx, path)
+}
+
+impl ElementSpec for RotorParams {
+    fn build(
+        &self,
+        name: &str,
+        ctx: &BuildCtx,
+        path: &str,
+    ) -> Result<Box<dyn Element>, ModelError> {
+        let p = self;
+        let j = positive(ctx.file, &format!("{path}.polar_inertia"), p.polar_inertia)?;
+        let omega = match (p.spin, p.spin_rpm) {
+            (Some(w), None) => finite(ctx.file, &format!("{path}.spin"), w)?,
+            (None, Some(n)) => {
+                finite(ctx.file, &format!("{path}.spin_rpm"), n)? * std::f64::consts::PI / 30.0
+            }
+            (Some(w), Some(n)) => {
+                return Err(ModelError::new(
+                    ctx.file,
+                    format!("{path}.spin_rpm"),
+                    format!("give either \"spin\" ({w} rad/s) or \"spin_rpm\" ({n}), not both"),
+                ))
+            }
+            (None, None) => {
+                return Err(ModelError::new(
+                    ctx.file,
+                    path,
+                    "missing the spin rate: give \"spin\" (rad/s) or \"spin_rpm\"",
+                ))
+            }
+        };
+        let node = ctx.dofs.node(&p.node).ok_or_else(|| {
             ModelError::new(
                 ctx.file,
                 format!("{path}.node"),
-                format!(
-                    "node \"{}\" has no component \"{c}\" (it has {}): a rotor about {} couples {} and {}, and needs both",
-                    p.node,
-                    node.components.join(", "),
-                    match p.axis {
-                        Axis::X => "x",
-                        Axis::Y => "y",
-                        Axis::Z => "z",
-                    },
-                    labels[0],
-                    labels[1]
-                ),
+                format!("unknown node \"{}\"", p.node),
             )
-        })
-    };
-    let (pi, qi) = (idx(labels[0])?, idx(labels[1])?);
-    Ok(Box::new(Rotor {
-        name: name.to_string(),
-        p: pi,
-        q: qi,
-        h: j * omega,
-        labels,
-    }))
+        })?;
+        // (p, q) cyclic: x -> (ry, rz), y -> (rz, rx), z -> (rx, ry); -w x H = H (-w_q, w_p) on (p, q).
+        let labels = match p.axis {
+            Axis::X => ["ry", "rz"],
+            Axis::Y => ["rz", "rx"],
+            Axis::Z => ["rx", "ry"],
+        };
+        let idx = |c: &str| {
+            ctx.dofs.index(&p.node, c).ok_or_else(|| {
+                ModelError::new(
+                    ctx.file,
+                    format!("{path}.node"),
+                    format!(
+                        "node \"{}\" has no component \"{c}\" (it has {}): a rotor about {} couples {} and {}, and needs both",
+                        p.node,
+                        node.components.join(", "),
+                        match p.axis {
+                            Axis::X => "x",
+                            Axis::Y => "y",
+                            Axis::Z => "z",
+                        },
+                        labels[0],
+                        labels[1]
+                    ),
+                )
+            })
+        };
+        let (pi, qi) = (idx(labels[0])?, idx(labels[1])?);
+        Ok(Box::new(Rotor {
+            name: name.to_string(),
+            p: pi,
+            q: qi,
+            h: j * omega,
+            labels,
+        }))
+    }
+    fn quantity(&self, field: &str, _index: &[usize]) -> Option<Quantity> {
+        match field {
+            "polar_inertia" => Some(Quantity::Inertia),
+            "spin" => Some(Quantity::AngularVelocity),
+            "spin_rpm" => Some(Quantity::RotationalSpeed),
+            _ => None,
+        }
+    }
 }
 
 impl Rotor {

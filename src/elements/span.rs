@@ -5,12 +5,13 @@
 //! ch. 1). The span's node carries one generalized component per mode; contact points are placed
 //! on it by guideway lines (`crate::guideway`), through linear variable constraints.
 
-use super::{non_negative, parse, positive, BuildCtx, ChannelSpec, Element, EvalCtx, SpanInfo};
+use super::{
+    non_negative, positive, BuildCtx, ChannelSpec, Element, ElementSpec, EvalCtx, SpanInfo,
+};
 use crate::error::ModelError;
 use crate::units::Quantity;
 use schemars::JsonSchema;
 use serde::Deserialize;
-use serde_json::Value;
 use std::f64::consts::PI;
 
 /// Parameters of a `span` element.
@@ -51,42 +52,64 @@ pub fn schema() -> schemars::Schema {
     super::schema_of::<SpanParams>()
 }
 
-pub fn build(
-    v: &Value,
+/// Parse and build from JSON (the unit tests below).
+#[cfg(test)]
+pub(crate) fn build(
+    v: &serde_json::Value,
     name: &str,
     ctx: &BuildCtx,
     path: &str,
 ) -> Result<Box<dyn Element>, ModelError> {
-    let p: SpanParams = parse(v, ctx.file, path)?;
-    let length = positive(ctx.file, &format!("{path}.length"), p.length)?;
-    let ei = positive(ctx.file, &format!("{path}.EI"), p.ei)?;
-    let mpl = positive(
-        ctx.file,
-        &format!("{path}.mass_per_length"),
-        p.mass_per_length,
-    )?;
-    let zeta = non_negative(ctx.file, &format!("{path}.damping_ratio"), p.damping_ratio)?;
-    let node = ctx.dofs.node(&p.node).ok_or_else(|| {
-        ModelError::new(
+    super::build_value::<SpanParams>(v, name, ctx, path)
+}
+
+impl ElementSpec for SpanParams {
+    fn build(
+        &self,
+        name: &str,
+        ctx: &BuildCtx,
+        path: &str,
+    ) -> Result<Box<dyn Element>, ModelError> {
+        let p = self;
+        let length = positive(ctx.file, &format!("{path}.length"), p.length)?;
+        let ei = positive(ctx.file, &format!("{path}.EI"), p.ei)?;
+        let mpl = positive(
             ctx.file,
-            format!("{path}.node"),
-            format!("unknown node \"{}\"", p.node),
-        )
-    })?;
-    let modes: Vec<usize> = (0..node.components.len()).map(|k| node.first + k).collect();
-    let omega = (1..=modes.len())
-        .map(|n| (n as f64 * PI / length).powi(2) * (ei / mpl).sqrt())
-        .collect();
-    Ok(Box::new(Span {
-        name: name.to_string(),
-        length,
-        mass_per_length: mpl,
-        self_weight: p.self_weight,
-        modes,
-        modal_mass: mpl * length / 2.0,
-        omega,
-        zeta,
-    }))
+            &format!("{path}.mass_per_length"),
+            p.mass_per_length,
+        )?;
+        let zeta = non_negative(ctx.file, &format!("{path}.damping_ratio"), p.damping_ratio)?;
+        let node = ctx.dofs.node(&p.node).ok_or_else(|| {
+            ModelError::new(
+                ctx.file,
+                format!("{path}.node"),
+                format!("unknown node \"{}\"", p.node),
+            )
+        })?;
+        let modes: Vec<usize> = (0..node.components.len()).map(|k| node.first + k).collect();
+        let omega = (1..=modes.len())
+            .map(|n| (n as f64 * PI / length).powi(2) * (ei / mpl).sqrt())
+            .collect();
+        Ok(Box::new(Span {
+            name: name.to_string(),
+            length,
+            mass_per_length: mpl,
+            self_weight: p.self_weight,
+            modes,
+            modal_mass: mpl * length / 2.0,
+            omega,
+            zeta,
+        }))
+    }
+    fn quantity(&self, field: &str, _index: &[usize]) -> Option<Quantity> {
+        match field {
+            "length" => Some(Quantity::Length),
+            "EI" => Some(Quantity::BendingStiffness),
+            "mass_per_length" => Some(Quantity::MassPerLength),
+            "damping_ratio" => Some(Quantity::Dimensionless),
+            _ => None,
+        }
+    }
 }
 
 impl Span {

@@ -3,11 +3,11 @@
 //! `e = u_b - u_a` along the direction (lever arms included, see `connector`).
 
 use super::connector::{Connector, Lin, Motion};
-use super::{finite, non_negative, parse, BuildCtx, ChannelSpec, Element, EvalCtx, Point};
+use super::{finite, non_negative, BuildCtx, ChannelSpec, Element, ElementSpec, EvalCtx, Point};
 use crate::error::ModelError;
+use crate::units::Quantity;
 use schemars::JsonSchema;
 use serde::Deserialize;
-use serde_json::Value;
 
 /// Parameters of a `spring` element.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
@@ -43,23 +43,39 @@ pub fn schema() -> schemars::Schema {
     super::schema_of::<SpringParams>()
 }
 
-pub fn build(
-    v: &Value,
+/// Parse and build from JSON (the unit tests below).
+#[cfg(test)]
+pub(crate) fn build(
+    v: &serde_json::Value,
     name: &str,
     ctx: &BuildCtx,
     path: &str,
 ) -> Result<Box<dyn Element>, ModelError> {
-    let p: SpringParams = parse(v, ctx.file, path)?;
-    let k = non_negative(ctx.file, &format!("{path}.k"), p.k)?;
-    let c = non_negative(ctx.file, &format!("{path}.c"), p.c)?;
-    let preload = finite(ctx.file, &format!("{path}.preload"), p.preload)?;
-    let conn = Connector::new(ctx, &p.a, &p.b, &p.direction, name, path)?;
-    Ok(Box::new(Spring {
-        conn,
-        k,
-        c,
-        preload,
-    }))
+    super::build_value::<SpringParams>(v, name, ctx, path)
+}
+
+impl ElementSpec for SpringParams {
+    fn build(
+        &self,
+        name: &str,
+        ctx: &BuildCtx,
+        path: &str,
+    ) -> Result<Box<dyn Element>, ModelError> {
+        let p = self;
+        let k = non_negative(ctx.file, &format!("{path}.k"), p.k)?;
+        let c = non_negative(ctx.file, &format!("{path}.c"), p.c)?;
+        let preload = finite(ctx.file, &format!("{path}.preload"), p.preload)?;
+        let conn = Connector::new(ctx, &p.a, &p.b, &p.direction, name, path)?;
+        Ok(Box::new(Spring {
+            conn,
+            k,
+            c,
+            preload,
+        }))
+    }
+    fn quantity(&self, field: &str, _index: &[usize]) -> Option<Quantity> {
+        super::connector::parameter_quantity(&self.direction, field)
+    }
 }
 
 impl Spring {

@@ -13,12 +13,11 @@
 //! forward speed.
 
 use super::connector::{point_functional, Lin};
-use super::{finite, parse, positive, BuildCtx, ChannelSpec, Element, EvalCtx, Point};
+use super::{finite, positive, BuildCtx, ChannelSpec, Element, ElementSpec, EvalCtx, Point};
 use crate::error::ModelError;
 use crate::units::Quantity;
 use schemars::JsonSchema;
 use serde::Deserialize;
-use serde_json::Value;
 
 /// Parameters of a `tire_side_slip` element.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
@@ -55,61 +54,84 @@ pub fn schema() -> schemars::Schema {
 }
 
 /// Build a `tire_side_slip` from its parameters.
-pub fn build(
-    v: &Value,
+/// Parse and build from JSON (the unit tests below).
+#[cfg(test)]
+pub(crate) fn build(
+    v: &serde_json::Value,
     name: &str,
     ctx: &BuildCtx,
     path: &str,
 ) -> Result<Box<dyn Element>, ModelError> {
-    let p: TireParams = parse(v, ctx.file, path)?;
-    let c_alpha = positive(
-        ctx.file,
-        &format!("{path}.cornering_stiffness"),
-        p.cornering_stiffness,
-    )?;
-    let x = finite(ctx.file, &format!("{path}.offset"), p.offset)?;
-    let patch = point_functional(
-        ctx,
-        &Point {
-            node: p.node.clone(),
-            offset: [x, 0.0, 0.0],
-        },
-        "y",
-        path,
-    )?;
-    let mut heading = Lin::default();
-    match &p.heading {
-        None => {
-            let i = ctx.dofs.index(&p.node, "rz").ok_or_else(|| {
-                ModelError::new(
-                    ctx.file,
-                    format!("{path}.heading"),
-                    format!(
-                        "node \"{}\" has no rz to take the heading from: list the DOFs that give the wheel's heading (e.g. [\"body.rz\", \"steer.delta\"]), or [] for a wheel that does not yaw",
-                        p.node
-                    ),
-                )
-            })?;
-            heading.terms.push((i, 1.0));
-        }
-        Some(list) => {
-            for (k, dof) in list.iter().enumerate() {
-                let i = ctx
-                    .dofs
-                    .resolve(dof, ctx.file, &format!("{path}.heading[{k}]"))?;
-                match heading.terms.iter_mut().find(|t| t.0 == i) {
-                    Some(t) => t.1 += 1.0,
-                    None => heading.terms.push((i, 1.0)),
+    super::build_value::<TireParams>(v, name, ctx, path)
+}
+
+impl ElementSpec for TireParams {
+    fn build(
+        &self,
+        name: &str,
+        ctx: &BuildCtx,
+        path: &str,
+    ) -> Result<Box<dyn Element>, ModelError> {
+        let p = self;
+        let c_alpha = positive(
+            ctx.file,
+            &format!("{path}.cornering_stiffness"),
+            p.cornering_stiffness,
+        )?;
+        let x = finite(ctx.file, &format!("{path}.offset"), p.offset)?;
+        let patch = point_functional(
+            ctx,
+            &Point {
+                node: p.node.clone(),
+                offset: [x, 0.0, 0.0],
+            },
+            "y",
+            path,
+        )?;
+        let mut heading = Lin::default();
+        match &p.heading {
+            None => {
+                let i = ctx.dofs.index(&p.node, "rz").ok_or_else(|| {
+                    ModelError::new(
+                        ctx.file,
+                        format!("{path}.heading"),
+                        format!(
+                            "node \"{}\" has no rz to take the heading from: list the DOFs that give the wheel's heading (e.g. [\"body.rz\", \"steer.delta\"]), or [] for a wheel that does not yaw",
+                            p.node
+                        ),
+                    )
+                })?;
+                heading.terms.push((i, 1.0));
+            }
+            Some(list) => {
+                for (k, dof) in list.iter().enumerate() {
+                    let i = ctx
+                        .dofs
+                        .resolve(dof, ctx.file, &format!("{path}.heading[{k}]"))?;
+                    match heading.terms.iter_mut().find(|t| t.0 == i) {
+                        Some(t) => t.1 += 1.0,
+                        None => heading.terms.push((i, 1.0)),
+                    }
                 }
             }
         }
+        Ok(Box::new(Tire {
+            name: name.to_string(),
+            patch,
+            heading,
+            c_alpha,
+        }))
     }
-    Ok(Box::new(Tire {
-        name: name.to_string(),
-        patch,
-        heading,
-        c_alpha,
-    }))
+    fn needs_forward_speed(&self) -> bool {
+        true
+    }
+    fn quantity(&self, field: &str, _index: &[usize]) -> Option<Quantity> {
+        match field {
+            "offset" => Some(Quantity::Length),
+            "cornering_stiffness" => Some(Quantity::CorneringStiffness),
+            _ => None,
+        }
+    }
 }
 
 impl Tire {

@@ -5,12 +5,11 @@
 //! Structural Analysis, 1968, sec. 5.4 and 11.2). The element adds `-K theta - beta K theta'`
 //! (stiffness-proportional damping). An end left out is held fixed.
 
-use super::{non_negative, parse, positive, BuildCtx, ChannelSpec, Element, EvalCtx};
+use super::{non_negative, positive, BuildCtx, ChannelSpec, Element, ElementSpec, EvalCtx};
 use crate::error::ModelError;
 use crate::units::Quantity;
 use schemars::JsonSchema;
 use serde::Deserialize;
-use serde_json::Value;
 
 /// Parameters of a `torsion_rod` element.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
@@ -86,39 +85,61 @@ fn end(
 }
 
 /// Build a `torsion_rod` from its parameters.
-pub fn build(
-    v: &Value,
+/// Parse and build from JSON (the unit tests below).
+#[cfg(test)]
+pub(crate) fn build(
+    v: &serde_json::Value,
     name: &str,
     ctx: &BuildCtx,
     path: &str,
 ) -> Result<Box<dyn Element>, ModelError> {
-    let p: TorsionRodParams = parse(v, ctx.file, path)?;
-    if !matches!(p.component.as_str(), "rx" | "ry" | "rz") {
-        return Err(ModelError::new(
+    super::build_value::<TorsionRodParams>(v, name, ctx, path)
+}
+
+impl ElementSpec for TorsionRodParams {
+    fn build(
+        &self,
+        name: &str,
+        ctx: &BuildCtx,
+        path: &str,
+    ) -> Result<Box<dyn Element>, ModelError> {
+        let p = self;
+        if !matches!(p.component.as_str(), "rx" | "ry" | "rz") {
+            return Err(ModelError::new(
+                ctx.file,
+                format!("{path}.component"),
+                format!("must be rx, ry or rz, got \"{}\"", p.component),
+            ));
+        }
+        let l = positive(ctx.file, &format!("{path}.length"), p.length)?;
+        let gj = positive(ctx.file, &format!("{path}.GJ"), p.gj)?;
+        let rho_ip = non_negative(
             ctx.file,
-            format!("{path}.component"),
-            format!("must be rx, ry or rz, got \"{}\"", p.component),
-        ));
+            &format!("{path}.polar_mass_per_length"),
+            p.polar_mass_per_length,
+        )?;
+        let beta = non_negative(ctx.file, &format!("{path}.damping_beta"), p.damping_beta)?;
+        super::distinct_ends(ctx.file, path, &p.a, &p.b, "a rod")?;
+        let a = end(ctx, &p.a, &p.component, &format!("{path}.a"))?;
+        let b = end(ctx, &p.b, &p.component, &format!("{path}.b"))?;
+        Ok(Box::new(TorsionRod {
+            name: name.to_string(),
+            a,
+            b,
+            k: gj / l,
+            m6: rho_ip * l / 6.0,
+            beta,
+        }))
     }
-    let l = positive(ctx.file, &format!("{path}.length"), p.length)?;
-    let gj = positive(ctx.file, &format!("{path}.GJ"), p.gj)?;
-    let rho_ip = non_negative(
-        ctx.file,
-        &format!("{path}.polar_mass_per_length"),
-        p.polar_mass_per_length,
-    )?;
-    let beta = non_negative(ctx.file, &format!("{path}.damping_beta"), p.damping_beta)?;
-    super::distinct_ends(ctx.file, path, &p.a, &p.b, "a rod")?;
-    let a = end(ctx, &p.a, &p.component, &format!("{path}.a"))?;
-    let b = end(ctx, &p.b, &p.component, &format!("{path}.b"))?;
-    Ok(Box::new(TorsionRod {
-        name: name.to_string(),
-        a,
-        b,
-        k: gj / l,
-        m6: rho_ip * l / 6.0,
-        beta,
-    }))
+    fn quantity(&self, field: &str, _index: &[usize]) -> Option<Quantity> {
+        match field {
+            "length" => Some(Quantity::Length),
+            "GJ" => Some(Quantity::TorsionalRigidity),
+            "polar_mass_per_length" => Some(Quantity::PolarMassPerLength),
+            "damping_beta" => Some(Quantity::Time),
+            _ => None,
+        }
+    }
 }
 
 impl TorsionRod {

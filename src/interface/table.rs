@@ -1,7 +1,8 @@
 //! The value-reference table: every exposed variable and where it lives in the model.
 //! Value reference = index; parameters first (fmi section order), then inputs, then outputs.
 
-use super::{units::quantity_of_path, Causality, InterfaceError, Variability, Variable};
+use super::{units::quantity_of, Causality, InterfaceError, Variability, Variable};
+use crate::elements::ParsedElement;
 use crate::error::ModelError;
 use crate::model::{FmiInput, FmiParameter, Model};
 use crate::output::Channel;
@@ -34,6 +35,7 @@ impl VarTable {
     pub fn build(
         source: &Value,
         model: &Model,
+        elements: &[ParsedElement],
         outputs: &[Channel],
         file: &str,
     ) -> Result<(VarTable, Vec<f64>), ModelError> {
@@ -44,7 +46,7 @@ impl VarTable {
             n_inputs: 0,
         };
         let mut names = HashSet::new();
-        let values = t.add_parameters(source, model, &mut names, file)?;
+        let values = t.add_parameters(source, model, elements, &mut names, file)?;
         let inputs = model.fmi.as_ref().map(|f| &f.inputs[..]).unwrap_or(&[]);
         t.add_inputs(inputs, &mut names, file)?;
         t.add_outputs(outputs, &mut names, file)?;
@@ -56,6 +58,7 @@ impl VarTable {
         &mut self,
         source: &Value,
         model: &Model,
+        elements: &[ParsedElement],
         names: &mut HashSet<String>,
         file: &str,
     ) -> Result<Vec<f64>, ModelError> {
@@ -84,7 +87,7 @@ impl VarTable {
                     .description
                     .clone()
                     .unwrap_or_else(|| format!("model value {}", p.path)),
-                quantity: quantity_of_path(&p.path),
+                quantity: quantity_of(&p.path, model, elements),
                 causality: Causality::Parameter,
                 variability: if p.tunable {
                     Variability::Tunable

@@ -16,6 +16,7 @@ pub mod check;
 pub mod names;
 pub mod path;
 pub mod plots;
+pub mod quantities;
 pub mod random;
 pub mod table;
 pub mod trains;

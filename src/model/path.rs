@@ -47,8 +47,8 @@ pub enum PathError {
     SetNotFinite { path: String, value: f64 },
 }
 
-/// Split a path into keys, names and indices.
-fn tokens(path: &str) -> Result<Vec<String>, PathError> {
+/// Split a path into keys, names and indices (`[3]`).
+pub fn tokens(path: &str) -> Result<Vec<String>, PathError> {
     let p = path
         .strip_prefix("$.")
         .or_else(|| path.strip_prefix('$'))

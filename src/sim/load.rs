@@ -56,9 +56,11 @@ impl Simulation {
         file: &str,
     ) -> Result<Simulation> {
         restart_time(&mut model, &source, base_dir, file)?;
-        let mut sys = System::build(&model, base_dir, file)?;
+        let elements = crate::elements::parse_all(&model.elements, file)?;
+        let mut sys = System::build(&model, &elements, base_dir, file)?;
         let outputs = select_outputs(&mut sys, &model, &source, file)?;
-        let (table, param_values) = VarTable::build(&source, &model, &outputs.fmi, file)?;
+        let (table, param_values) =
+            VarTable::build(&source, &model, &elements, &outputs.fmi, file)?;
         let n_in = table.n_inputs();
         let mut sim = Simulation {
             file: file.to_string(),
@@ -70,6 +72,7 @@ impl Simulation {
                 ..State::default()
             },
             model,
+            elements,
             sys,
             channels: outputs.channels,
             fmi_outputs: outputs.fmi,

@@ -68,6 +68,8 @@ pub struct Simulation {
     base_dir: PathBuf,
     source: Value,
     model: Model,
+    /// The model's elements, parsed at load.
+    elements: Vec<crate::elements::ParsedElement>,
     sys: System,
     /// The model's output channels (CSV), and the FMU's output channels.
     channels: Vec<Channel>,
@@ -130,6 +132,10 @@ impl Simulation {
     /// The typed model.
     pub fn model(&self) -> &Model {
         &self.model
+    }
+    /// The model's elements as parsed at load.
+    pub fn elements(&self) -> &[crate::elements::ParsedElement] {
+        &self.elements
     }
     /// The assembled system.
     pub fn system(&self) -> &System {
@@ -304,7 +310,8 @@ impl Simulation {
             // The restart time read from the state file at load.
             model.options.start_time = self.model.options.start_time;
         }
-        let mut sys = System::build(&model, &self.base_dir, &self.file)?;
+        let elements = crate::elements::parse_all(&model.elements, &self.file)?;
+        let mut sys = System::build(&model, &elements, &self.base_dir, &self.file)?;
         // A tunable options.step or end time set through fmi2SetReal meets the same bounds as
         // the model file (else a step of 1e-300 makes the next fmi2DoStep never return).
         load::check_sizes(&mut sys, &model, &src, &self.file, self.channels.len())?;
@@ -316,6 +323,7 @@ impl Simulation {
         self.sys = sys;
         self.integ = model.options.integrator.build();
         self.model = model;
+        self.elements = elements;
         self.param_values = values.to_vec();
         self.integ.restart(&mut self.state);
         self.cache = None;

@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::elements::connector::{extension, point_functional};
-use crate::elements::{BuildCtx, Point};
+use crate::elements::{BuildCtx, ParsedElement, Point};
 use crate::error::ModelError;
 use crate::guideway::PlacedSpan;
 use crate::model::{Constraint, FmiInput, Model, Roughness};
@@ -18,7 +18,12 @@ enum Def<'a> {
 impl System {
     /// Assemble `model` (read from `file`, data files relative to `base_dir`), stage by stage:
     /// each stage checks what it reads, so the errors come in the order of the stages.
-    pub fn build(model: &Model, base_dir: &Path, file: &str) -> Result<System, ModelError> {
+    pub fn build(
+        model: &Model,
+        parsed: &[ParsedElement],
+        base_dir: &Path,
+        file: &str,
+    ) -> Result<System, ModelError> {
         let dofs = DofMap::new(&model.nodes, file)?;
         let ctx = BuildCtx {
             dofs: &dofs,
@@ -30,7 +35,7 @@ impl System {
             speed: model.options.speed,
         };
         // Elements (eq. 9: M = sum C_i^T m_i C_i, kept as index triplets).
-        let (elements, names) = build_elements(model, &ctx)?;
+        let (elements, names) = build_elements(model, parsed, &ctx)?;
         let mut mass_terms = Vec::new();
         for e in &elements {
             e.mass(&mut mass_terms);
@@ -659,27 +664,24 @@ type Elements = Vec<Box<dyn Element>>;
 /// one here.
 fn build_elements(
     model: &Model,
+    parsed: &[ParsedElement],
     ctx: &BuildCtx,
 ) -> Result<(Elements, HashMap<String, usize>), ModelError> {
     let mut elements: Vec<Box<dyn Element>> = Vec::new();
     let mut names: HashMap<String, usize> = HashMap::new();
-    for (k, ev) in model.elements.iter().enumerate() {
-        let path = format!("$.elements[{k}]");
-        let e = crate::elements::build(ev, k, ctx, &path)?;
+    for (k, pe) in parsed.iter().enumerate() {
+        let e = pe.build(ctx)?;
         if names.insert(e.name().to_string(), k).is_some() {
             return Err(ModelError::new(
                 ctx.file,
-                format!("{path}.name"),
+                format!("{}.name", pe.path),
                 format!("duplicate element name \"{}\"", e.name()),
             ));
         }
         elements.push(e);
     }
-    let has_tire = model
-        .elements
-        .iter()
-        .any(|e| e.get("type").and_then(|t| t.as_str()) == Some("tire_side_slip"));
-    if has_tire && model.options.speed <= 0.0 {
+    let needs_speed = parsed.iter().any(|e| e.spec.needs_forward_speed());
+    if needs_speed && model.options.speed <= 0.0 {
         return Err(ModelError::new(
             ctx.file,
             "$.options.speed",
