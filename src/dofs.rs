@@ -23,10 +23,8 @@ pub struct DofMap {
 /// More modes per span than anyone needs (and a bound on memory for a mistyped value).
 pub const MAX_MODES: usize = 1000;
 
-/// Is `c` a rotation component?
-pub fn is_rotation(c: &str) -> bool {
-    matches!(c, "rx" | "ry" | "rz")
-}
+/// Is `c` a rotation component? (Defined with the model's quantities, which need it too.)
+pub use crate::model::quantities::is_rotation;
 
 /// Is `c` a translation component?
 pub fn is_translation(c: &str) -> bool {

@@ -140,7 +140,7 @@ impl ElementSpec for BeamParams {
         path: &str,
     ) -> Result<Box<dyn Element>, ModelError> {
         let p = self;
-        Ok(Box::new(Beam::new(&p, name, ctx, path)?))
+        Ok(Box::new(Beam::new(p, name, ctx, path)?))
     }
     fn quantity(&self, field: &str, _index: &[usize]) -> Option<Quantity> {
         match field {

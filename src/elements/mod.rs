@@ -1,9 +1,35 @@
 //! The element library: one file per building block, all behind [`Element`].
 //!
-//! Adding a building block means one new file here and one line in [`REGISTRY`]. An element maps
-//! its local DOFs onto global ones by index lists (the paper's 0/1 connection matrix C_i of eq. 6,
-//! stored sparse), contributes a constant mass matrix (eq. 9) and adds its forces, linear or not
-//! (eq. 10), into the full force vector: the cost of a right-hand side is linear in model size.
+//! An element maps its local DOFs onto global ones by index lists (the paper's 0/1 connection
+//! matrix C_i of eq. 6, stored sparse), contributes a constant mass matrix (eq. 9) and adds its
+//! forces, linear or not (eq. 10), into the full force vector: the cost of a right-hand side is
+//! linear in model size.
+//!
+//! Each element is read twice over: at load its JSON is parsed once into its typed spec (the
+//! params struct, [`ElementSpec`]; [`parse_all`] gives a [`ParsedElement`] per item of
+//! `$.elements`), and `System::build` builds each spec against the DOF map into an [`Element`].
+//!
+//! # Adding an element
+//! Exactly these, and nothing in `system/`, `sim/` or `interface/`:
+//! 1. One file `src/elements/<type>.rs` with
+//!    - the params struct `XParams`: `#[derive(Debug, Clone, Deserialize, JsonSchema)]`,
+//!      `#[serde(deny_unknown_fields)]`, a doc comment per field giving its units;
+//!    - `pub fn schema() -> schemars::Schema { super::schema_of::<XParams>() }`;
+//!    - the element struct and its `impl Element`;
+//!    - `impl ElementSpec for XParams`: `build` (check the values with `finite`/`positive`/...,
+//!      each error at `{path}.<field>`; resolve nodes through `ctx.dofs` or
+//!      `connector::Connector::new`; return the boxed element), `quantity` (the [`Quantity`] of
+//!      every numeric field: the FMU declares an exported parameter's unit from it;
+//!      two-ended elements answer with `connector::parameter_quantity`), and
+//!      `needs_forward_speed` returning true if the element needs `options.speed > 0`.
+//! 2. `pub mod <type>;` below.
+//! 3. One [`REGISTRY`] line: `("<type>", parser::<<type>::XParams>, <type>::schema),`.
+//! 4. An example `examples/elements/<type>.json` that uses it (`tests/element_examples.rs` fails
+//!    without one); `tests/parameter_units.rs` then fails if a numeric field has no quantity.
+//!
+//! `guideway schema`, the fuzz harness and `tests/cli.rs` read [`REGISTRY`]. A quantity that does
+//! not exist yet is one variant in `crate::units::Quantity` and its `unit_of` arms (both unit
+//! systems).
 
 use crate::dofs::DofMap;
 use crate::error::ModelError;

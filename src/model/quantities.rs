@@ -4,6 +4,11 @@
 use super::{Constraint, Force, Model, Roughness, TimeFunction};
 use crate::units::Quantity::{self, *};
 
+/// Is `c` a rotation component?
+pub fn is_rotation(c: &str) -> bool {
+    matches!(c, "rx" | "ry" | "rz")
+}
+
 /// The quantity of the number at `tokens` (a parameter path split by `path::tokens`, outside
 /// `elements`), or None when the model declares none there.
 pub fn quantity_of(model: &Model, tokens: &[String]) -> Option<Quantity> {
@@ -17,7 +22,7 @@ pub fn quantity_of(model: &Model, tokens: &[String]) -> Option<Quantity> {
             _ => None,
         },
         "initial" => {
-            let rot = crate::dofs::is_rotation(tokens.last()?);
+            let rot = is_rotation(tokens.last()?);
             match key(1)? {
                 "displacements" => Some(if rot { Angle } else { Length }),
                 "velocities" => Some(if rot { AngularVelocity } else { Velocity }),
@@ -76,7 +81,7 @@ fn roughness(r: &Roughness, rest: &[String]) -> Option<Quantity> {
 }
 
 fn force(f: &Force, rest: &[String]) -> Option<Quantity> {
-    let load = if crate::dofs::is_rotation(&f.direction) {
+    let load = if is_rotation(&f.direction) {
         Moment
     } else {
         Force
@@ -107,7 +112,7 @@ fn constraint(c: &Constraint, key: &str, term_key: Option<&str>) -> Option<Quant
         | Constraint::Prescribed { dof, .. }
         | Constraint::Guideway { dof, .. } => dof,
     };
-    let rot = crate::dofs::is_rotation(dof.rsplit('.').next().unwrap_or(""));
+    let rot = is_rotation(dof.rsplit('.').next().unwrap_or(""));
     match (key, term_key) {
         ("terms", Some("coef")) | ("scale", _) => Some(Dimensionless),
         ("offset", _) => Some(if rot { Angle } else { Length }),
