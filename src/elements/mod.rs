@@ -333,3 +333,38 @@ pub fn distinct_ends(
 pub fn schema_of<T: schemars::JsonSchema>() -> schemars::Schema {
     schemars::schema_for!(T)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    /// The tire says it needs a forward speed; the others do not (the build's speed check asks).
+    #[test]
+    fn only_the_tire_needs_a_forward_speed() {
+        let tire = json!({"type": "tire_side_slip", "node": "w", "cornering_stiffness": 1.0});
+        let spring = json!({"type": "spring", "direction": "z", "k": 1.0, "b": {"node": "w"}});
+        let parsed = parse_all(&[tire, spring], "m.json").unwrap();
+        assert_eq!(parsed[0].name, "tire_side_slip0");
+        assert_eq!(parsed[1].path, "$.elements[1]");
+        let needs: Vec<bool> = parsed
+            .iter()
+            .map(|e| e.spec.needs_forward_speed())
+            .collect();
+        assert_eq!(needs, [true, false]);
+    }
+
+    /// Parse errors name the file, the JSON path and the value, at load.
+    #[test]
+    fn parse_errors_name_the_path() {
+        let e = parse_all(
+            &[json!({"type": "spring", "direction": "z", "k": "x"})],
+            "m.json",
+        )
+        .unwrap_err();
+        assert_eq!(e.path, "$.elements[0].k");
+        let e = parse_all(&[json!({"type": "sprnig"})], "m.json").unwrap_err();
+        assert_eq!(e.path, "$.elements[0].type");
+        assert!(e.to_string().contains("did you mean"), "{e}");
+    }
+}
