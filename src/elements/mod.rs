@@ -1,9 +1,35 @@
 //! The element library: one file per building block, all behind [`Element`].
 //!
-//! Adding a building block means one new file here and one line in [`REGISTRY`]. An element maps
-//! its local DOFs onto global ones by index lists (the paper's 0/1 connection matrix C_i of eq. 6,
-//! stored sparse), contributes a constant mass matrix (eq. 9) and adds its forces, linear or not
-//! (eq. 10), into the full force vector: the cost of a right-hand side is linear in model size.
+//! An element maps its local DOFs onto global ones by index lists (the paper's 0/1 connection
+//! matrix C_i of eq. 6, stored sparse), contributes a constant mass matrix (eq. 9) and adds its
+//! forces, linear or not (eq. 10), into the full force vector: the cost of a right-hand side is
+//! linear in model size.
+//!
+//! Each element is read twice over: at load its JSON is parsed once into its typed spec (the
+//! params struct, [`ElementSpec`]; [`parse_all`] gives a [`ParsedElement`] per item of
+//! `$.elements`), and `System::build` builds each spec against the DOF map into an [`Element`].
+//!
+//! # Adding an element
+//! Exactly these, and nothing in `system/`, `sim/` or `interface/`:
+//! 1. One file `src/elements/<type>.rs` with
+//!    - the params struct `XParams`: `#[derive(Debug, Clone, Deserialize, JsonSchema)]`,
+//!      `#[serde(deny_unknown_fields)]`, a doc comment per field giving its units;
+//!    - `pub fn schema() -> schemars::Schema { super::schema_of::<XParams>() }`;
+//!    - the element struct and its `impl Element`;
+//!    - `impl ElementSpec for XParams`: `build` (check the values with `finite`/`positive`/...,
+//!      each error at `{path}.<field>`; resolve nodes through `ctx.dofs` or
+//!      `connector::Connector::new`; return the boxed element), `quantity` (the [`Quantity`] of
+//!      every numeric field: the FMU declares an exported parameter's unit from it;
+//!      two-ended elements answer with `connector::parameter_quantity`), and
+//!      `needs_forward_speed` returning true if the element needs `options.speed > 0`.
+//! 2. `pub mod <type>;` below.
+//! 3. One [`REGISTRY`] line: `("<type>", parser::<<type>::XParams>, <type>::schema),`.
+//! 4. An example `examples/elements/<type>.json` that uses it (`tests/element_examples.rs` fails
+//!    without one); `tests/parameter_units.rs` then fails if a numeric field has no quantity.
+//!
+//! `guideway schema`, the fuzz harness and `tests/cli.rs` read [`REGISTRY`]. A quantity that does
+//! not exist yet is one variant in `crate::units::Quantity` and its `unit_of` arms (both unit
+//! systems).
 
 use crate::dofs::DofMap;
 use crate::error::ModelError;
@@ -11,6 +37,7 @@ use crate::units::{Quantity, UnitSystem};
 // The model layer's checkers, tables and attachment points, under the names elements use.
 pub use crate::model::check::{finite, join_path, non_negative, parse, positive};
 pub use crate::model::{table, Point};
+use serde::de::DeserializeOwned;
 use serde_json::Value;
 
 pub mod beam;
@@ -98,33 +125,66 @@ pub struct SpanInfo {
     pub modes: Vec<usize>,
 }
 
-/// Builder signature: parameters (without `type` and `name`), name, build context, JSON path.
-pub type Builder = fn(&Value, &str, &BuildCtx, &str) -> Result<Box<dyn Element>, ModelError>;
+/// A parsed element's parameters: what the model file says, checked against the element's
+/// schema once, at load. Building it against the DOF map gives the element.
+pub trait ElementSpec: Send + Sync + std::fmt::Debug {
+    /// The element named `name` at JSON path `path` (`$.elements[3]`), its nodes resolved.
+    fn build(&self, name: &str, ctx: &BuildCtx, path: &str)
+        -> Result<Box<dyn Element>, ModelError>;
+    /// True when the element needs a forward speed > 0 (`options.speed`).
+    fn needs_forward_speed(&self) -> bool {
+        false
+    }
+    /// The quantity of the number at key `field` of the element (`k`, `inertia`, `curve`; an
+    /// index after it does not change the quantity, except where `index` says so: the column of
+    /// a table). None for a key that holds no number.
+    fn quantity(&self, field: &str, index: &[usize]) -> Option<Quantity>;
+}
+
+/// Parser signature: parameters (without `type` and `name`), model file, JSON path.
+pub type Parser = fn(&Value, &str, &str) -> Result<Box<dyn ElementSpec>, ModelError>;
 /// JSON Schema of an element's parameters.
 pub type SchemaFn = fn() -> schemars::Schema;
 
-/// Every element type: `"type"` in the model file -> builder and schema.
-pub const REGISTRY: &[(&str, Builder, SchemaFn)] = &[
-    ("mass", mass::build, mass::schema),
-    ("spring", spring::build, spring::schema),
-    ("damper", damper::build, damper::schema),
-    ("span", span::build, span::schema),
+/// The parser of the spec type `T` (a serde struct with `deny_unknown_fields`).
+pub fn parser<T: ElementSpec + DeserializeOwned + 'static>(
+    v: &Value,
+    file: &str,
+    path: &str,
+) -> Result<Box<dyn ElementSpec>, ModelError> {
+    Ok(Box::new(parse::<T>(v, file, path)?))
+}
+
+/// Every element type: `"type"` in the model file -> parser and schema.
+pub const REGISTRY: &[(&str, Parser, SchemaFn)] = &[
+    ("mass", parser::<mass::MassParams>, mass::schema),
+    ("spring", parser::<spring::SpringParams>, spring::schema),
+    ("damper", parser::<damper::DamperParams>, damper::schema),
+    ("span", parser::<span::SpanParams>, span::schema),
     (
         "nonlinear_spring",
-        nonlinear_spring::build,
+        parser::<nonlinear_spring::NonlinearSpringParams>,
         nonlinear_spring::schema,
     ),
     (
         "nonlinear_damper",
-        nonlinear_damper::build,
+        parser::<nonlinear_damper::NonlinearDamperParams>,
         nonlinear_damper::schema,
     ),
-    ("contact", contact::build, contact::schema),
-    ("bump_stop", bump_stop::build, bump_stop::schema),
-    ("tire_side_slip", tire::build, tire::schema),
-    ("rotor", rotor::build, rotor::schema),
-    ("beam", beam::build, beam::schema),
-    ("torsion_rod", torsion_rod::build, torsion_rod::schema),
+    ("contact", parser::<contact::ContactParams>, contact::schema),
+    (
+        "bump_stop",
+        parser::<bump_stop::BumpStopParams>,
+        bump_stop::schema,
+    ),
+    ("tire_side_slip", parser::<tire::TireParams>, tire::schema),
+    ("rotor", parser::<rotor::RotorParams>, rotor::schema),
+    ("beam", parser::<beam::BeamParams>, beam::schema),
+    (
+        "torsion_rod",
+        parser::<torsion_rod::TorsionRodParams>,
+        torsion_rod::schema,
+    ),
 ];
 
 /// JSON Schema of the model file, with every element type's parameters (`guideway schema`).
@@ -141,16 +201,41 @@ pub fn model_schema() -> Value {
     crate::model::schema(types)
 }
 
-/// Build one element from its JSON object at `path` (`$.elements[3]`).
-pub fn build(
+/// One element of the model file, parsed: its name (given or `{type}{index}`), JSON path and
+/// typed spec.
+#[derive(Debug)]
+pub struct ParsedElement {
+    pub name: String,
+    pub path: String,
+    pub spec: Box<dyn ElementSpec>,
+}
+
+impl ParsedElement {
+    /// The element, its nodes resolved in `ctx.dofs`.
+    pub fn build(&self, ctx: &BuildCtx) -> Result<Box<dyn Element>, ModelError> {
+        self.spec.build(&self.name, ctx, &self.path)
+    }
+}
+
+/// Parse the model's elements (`$.elements`) into their typed specs, in order.
+pub fn parse_all(elements: &[Value], file: &str) -> Result<Vec<ParsedElement>, ModelError> {
+    elements
+        .iter()
+        .enumerate()
+        .map(|(k, v)| parse_one(v, k, file, &format!("$.elements[{k}]")))
+        .collect()
+}
+
+/// Parse one element from its JSON object at `path` (`$.elements[3]`).
+pub fn parse_one(
     value: &Value,
     index: usize,
-    ctx: &BuildCtx,
+    file: &str,
     path: &str,
-) -> Result<Box<dyn Element>, ModelError> {
+) -> Result<ParsedElement, ModelError> {
     let obj = value.as_object().ok_or_else(|| {
         ModelError::new(
-            ctx.file,
+            file,
             path,
             format!("an element must be an object, got {value}"),
         )
@@ -159,28 +244,28 @@ pub fn build(
         Some(Value::String(s)) => s.as_str(),
         Some(other) => {
             return Err(ModelError::new(
-                ctx.file,
+                file,
                 format!("{path}.type"),
                 format!("must be a string, got {other}"),
             ))
         }
-        None => return Err(ModelError::new(ctx.file, path, "missing \"type\"")),
+        None => return Err(ModelError::new(file, path, "missing \"type\"")),
     };
     let name = match obj.get("name") {
         Some(Value::String(s)) => s.clone(),
         Some(other) => {
             return Err(ModelError::new(
-                ctx.file,
+                file,
                 format!("{path}.name"),
                 format!("must be a string, got {other}"),
             ))
         }
         None => format!("{ty}{index}"),
     };
-    let Some((_, builder, _)) = REGISTRY.iter().find(|(t, _, _)| *t == ty) else {
+    let Some((_, parser, _)) = REGISTRY.iter().find(|(t, _, _)| *t == ty) else {
         let known: Vec<&str> = REGISTRY.iter().map(|(t, _, _)| *t).collect();
         return Err(ModelError::new(
-            ctx.file,
+            file,
             format!("{path}.type"),
             format!(
                 "unknown element type \"{ty}\"{}; known types: {}",
@@ -192,7 +277,27 @@ pub fn build(
     let mut params = obj.clone();
     params.remove("type");
     params.remove("name");
-    builder(&Value::Object(params), &name, ctx, path)
+    let spec = parser(&Value::Object(params), file, path)?;
+    Ok(ParsedElement {
+        name,
+        path: path.to_string(),
+        spec,
+    })
+}
+
+/// An element file's parse-and-build from JSON (unit tests).
+#[cfg(test)]
+pub type Builder = fn(&Value, &str, &BuildCtx, &str) -> Result<Box<dyn Element>, ModelError>;
+
+/// Parse and build one element from its JSON (unit tests of the element files).
+#[cfg(test)]
+pub(crate) fn build_value<T: ElementSpec + DeserializeOwned>(
+    v: &Value,
+    name: &str,
+    ctx: &BuildCtx,
+    path: &str,
+) -> Result<Box<dyn Element>, ModelError> {
+    parse::<T>(v, ctx.file, path)?.build(name, ctx, path)
 }
 
 /// Two-node elements (beam, torsion rod): at least one end, and two different nodes.
@@ -227,4 +332,39 @@ pub fn distinct_ends(
 /// Schema helper for element parameter structs.
 pub fn schema_of<T: schemars::JsonSchema>() -> schemars::Schema {
     schemars::schema_for!(T)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    /// The tire says it needs a forward speed; the others do not (the build's speed check asks).
+    #[test]
+    fn only_the_tire_needs_a_forward_speed() {
+        let tire = json!({"type": "tire_side_slip", "node": "w", "cornering_stiffness": 1.0});
+        let spring = json!({"type": "spring", "direction": "z", "k": 1.0, "b": {"node": "w"}});
+        let parsed = parse_all(&[tire, spring], "m.json").unwrap();
+        assert_eq!(parsed[0].name, "tire_side_slip0");
+        assert_eq!(parsed[1].path, "$.elements[1]");
+        let needs: Vec<bool> = parsed
+            .iter()
+            .map(|e| e.spec.needs_forward_speed())
+            .collect();
+        assert_eq!(needs, [true, false]);
+    }
+
+    /// Parse errors name the file, the JSON path and the value, at load.
+    #[test]
+    fn parse_errors_name_the_path() {
+        let e = parse_all(
+            &[json!({"type": "spring", "direction": "z", "k": "x"})],
+            "m.json",
+        )
+        .unwrap_err();
+        assert_eq!(e.path, "$.elements[0].k");
+        let e = parse_all(&[json!({"type": "sprnig"})], "m.json").unwrap_err();
+        assert_eq!(e.path, "$.elements[0].type");
+        assert!(e.to_string().contains("did you mean"), "{e}");
+    }
 }
