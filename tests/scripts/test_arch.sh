@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Tests the layer check of scripts/lib/arch.py on small fake src/ trees in a temp dir: a lower
+# Tests the layer and function-length checks of scripts/lib/arch.py on small fake src/ trees in a temp dir: a lower
 # module that imports a higher one must fail it (exit 1, naming both), a downward import must
 # pass. Prints "N passed, N failed".
 set -uo pipefail
@@ -25,7 +25,7 @@ tree() {
 # expect NAME WANT_RC [TEXT the output must contain]
 expect() {
     local name="$1" want="$2" text="${3:-}" out rc
-    out="$(GUIDEWAY_ARCH_SRC="$tmp/$name/src" python3 "$arch" check --layers 2>&1)"
+    out="$(GUIDEWAY_ARCH_SRC="$tmp/$name/src" python3 "$arch" check ${MODE:---layers} 2>&1)"
     rc=$?
     if [[ $rc -eq $want && ( -z $text || $out == *"$text"* ) ]]; then
         passed=$((passed + 1))
@@ -63,6 +63,32 @@ tree comment_only "lib.rs=pub mod model; pub mod output;" \
 pub const S: &str = \"crate::output\";" \
     "output/mod.rs=pub fn plot_files() {}"
 expect comment_only 0 "arch: ok"
+
+# A test module may use any layer to build its case.
+tree test_module "lib.rs=pub mod model; pub mod system;" \
+    "model/mod.rs=pub fn f() {}
+#[cfg(test)]
+mod tests {
+    use crate::system::System;
+}" \
+    "system/mod.rs=pub struct System;"
+expect test_module 0 "arch: ok"
+
+# Function length: 121 lines fail, unless a `// long: REASON` comment sits above the fn.
+body="$(for i in $(seq 1 119); do echo "    let _x$i = $i;"; done)"
+tree long_fn "lib.rs=pub mod model;" "model/mod.rs=pub fn f() {
+$body
+}"
+MODE=--long expect long_fn 1 "fn f is 121 lines (over 120)"
+tree long_fn_reason "lib.rs=pub mod model;" "model/mod.rs=// long: one table, read top to bottom
+pub fn f() {
+$body
+}"
+MODE=--long expect long_fn_reason 0 "arch: ok"
+tree short_fn "lib.rs=pub mod model;" "model/mod.rs=pub fn f() {
+$(echo "$body" | tail -n 118)
+}"
+MODE=--long expect short_fn 0 "arch: ok"
 
 echo "$passed passed, $failed failed"
 [[ $failed -eq 0 ]]
