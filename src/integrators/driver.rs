@@ -32,14 +32,37 @@ pub fn advance<D: Dynamics>(
     ctl: StepControl,
     stats: &mut Stats,
 ) -> Result<(), IntegratorError> {
-    advance_observed(sys, integ, state, t_end, events, ctl, stats, &mut |_, _| {
-        Ok(())
-    })
+    advance_observed(
+        sys,
+        integ,
+        state,
+        t_end,
+        events,
+        ctl,
+        stats,
+        &mut NoObserver,
+    )
 }
 
-/// [`advance`], calling `on_step` after every accepted internal step with the new state (the
-/// comfort meters integrate along the method's own steps). An error from `on_step` fails the
-/// step: the state goes back to the step's start, as for any other failed step.
+/// What the time loop calls after every accepted internal step, with the new state: the one
+/// hook for outputs that integrate along the method's own steps (the comfort meters, through
+/// `output::recorder`). An error fails the step: the state goes back to the step's start, as
+/// for any other failed step.
+pub trait Observer<D: ?Sized> {
+    fn accepted(&mut self, sys: &mut D, state: &State) -> Result<(), IntegratorError>;
+}
+
+/// Observes nothing.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoObserver;
+
+impl<D: ?Sized> Observer<D> for NoObserver {
+    fn accepted(&mut self, _: &mut D, _: &State) -> Result<(), IntegratorError> {
+        Ok(())
+    }
+}
+
+/// [`advance`], calling `observer` after every accepted internal step.
 #[allow(clippy::too_many_arguments)]
 pub fn advance_observed<D: Dynamics>(
     sys: &mut D,
@@ -49,7 +72,7 @@ pub fn advance_observed<D: Dynamics>(
     events: &[f64],
     ctl: StepControl,
     stats: &mut Stats,
-    on_step: &mut dyn FnMut(&mut D, &State) -> Result<(), IntegratorError>,
+    observer: &mut dyn Observer<D>,
 ) -> Result<(), IntegratorError> {
     if t_end < state.t {
         return Err(IntegratorError::Backwards {
@@ -83,7 +106,9 @@ pub fn advance_observed<D: Dynamics>(
             if taken >= remaining * (1.0 - 1e-14) {
                 state.t = t_stop; // land exactly, no drift
             }
-            if let Err(e) = check_finite(sys, state, ctl, taken).and_then(|_| on_step(sys, state)) {
+            if let Err(e) =
+                check_finite(sys, state, ctl, taken).and_then(|_| observer.accepted(sys, state))
+            {
                 state.clone_from(&prev);
                 return Err(e);
             }

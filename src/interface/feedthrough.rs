@@ -3,21 +3,21 @@
 
 use super::VarTable;
 use crate::error::IntegratorError;
-use crate::output::Channel;
+use crate::output::recorder::{Recorder, Set};
 use crate::system::System;
 
-/// Perturb each input at a generic state and record in `table` which of `outputs` move at the
-/// same instant (structural zeros stay zero whatever the state). `t` is the probing time and
-/// `eps` the outputs' finite-difference step.
+/// Perturb each input at a generic state and record in `table` which of the recorder's FMU
+/// outputs move at the same instant (structural zeros stay zero whatever the state). `t` is the
+/// probing time and `eps` the outputs' finite-difference step.
 pub fn find_feedthrough(
     sys: &mut System,
-    outputs: &[Channel],
+    recorder: &Recorder,
     table: &mut VarTable,
     t: f64,
     eps: f64,
 ) -> Result<(), IntegratorError> {
     let n_in = table.n_inputs();
-    if n_in == 0 || outputs.is_empty() {
+    if n_in == 0 || recorder.channels(Set::Fmi).is_empty() {
         return Ok(());
     }
     let n = sys.nfree();
@@ -28,14 +28,14 @@ pub fn find_feedthrough(
     let v: Vec<f64> = (0..n)
         .map(|i| 1e-3 * (((i * 104_729 + 7) % 97) as f64 / 97.0 - 0.61))
         .collect();
-    let base = crate::output::observe(sys, outputs, t, &q, &v, eps)?;
+    let base = recorder.sample(sys, Set::Fmi, t, &q, &v, eps)?;
     for k in 0..n_in {
         let saved = sys.inputs_mut()[k];
         sys.inputs_mut()[k].value = 0.37 + saved.value;
         sys.inputs_mut()[k].derivative = 0.0;
         sys.inputs_mut()[k].t_set = t;
         sys.invalidate();
-        let pert = crate::output::observe(sys, outputs, t, &q, &v, eps)?;
+        let pert = recorder.sample(sys, Set::Fmi, t, &q, &v, eps)?;
         sys.inputs_mut()[k] = saved;
         sys.invalidate();
         for (o, (b, p)) in base.iter().zip(&pert).enumerate() {

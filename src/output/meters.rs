@@ -1,10 +1,12 @@
 //! The comfort meters of `outputs.comfort` and the channels they add (`<name>.weighted`, ...).
 //!
-//! [`crate::output::observe`] answers a meter channel with 0; the meters' values come from their
-//! states, which the simulation steps after every accepted integration step ([`Meters::fill`]).
+//! The meters own their states: [`Meters::start`] at the initial state, [`Meters::step`] after
+//! every accepted integration step (called by [`super::recorder`]), and a meter channel's value
+//! is read from them ([`Meters::value`]).
 
 use super::{Channel, Source};
-use crate::error::ModelError;
+use crate::error::{IntegratorError, ModelError};
+use crate::integrators::State;
 use crate::metrics::meter::{Meter, MeterOutput, MeterState};
 use crate::metrics::weighting::Weighting;
 use crate::model::{ComfortMeter, Model};
@@ -19,6 +21,8 @@ pub struct Meters {
     pub inputs: Vec<Channel>,
     /// The channels they add (`<name>.weighted`, ...).
     pub channels: Vec<Channel>,
+    /// Each meter's state: empty until [`Meters::start`].
+    states: Vec<MeterState>,
 }
 
 impl Meters {
@@ -103,15 +107,100 @@ impl Meters {
         Ok(())
     }
 
-    /// Values of meter channels in `channels` from the meters' `states` (observe gave 0).
-    pub fn fill(&self, states: &[MeterState], channels: &[Channel], vals: &mut [(f64, f64)]) {
-        for (c, v) in channels.iter().zip(vals.iter_mut()) {
-            if let Source::Meter { meter, what } = c.source {
-                if let Some(st) = states.get(meter) {
-                    *v = self.meters[meter].value(st, what);
-                }
-            }
+    /// Whether there are no meters.
+    pub fn is_empty(&self) -> bool {
+        self.meters.is_empty()
+    }
+
+    /// Value and rate of output `what` of `meter`; a meter not started yet (before the run's
+    /// initialization, or after a reset) has measured nothing and reads 0.
+    pub fn value(&self, meter: usize, what: MeterOutput) -> (f64, f64) {
+        match self.states.get(meter) {
+            Some(st) => self.meters[meter].value(st, what),
+            None => (0.0, 0.0),
         }
+    }
+
+    /// Start every meter at the state (t, q, v): their inputs' values there.
+    pub fn start(
+        &mut self,
+        sys: &mut System,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        eps: f64,
+    ) -> Result<(), IntegratorError> {
+        let u0 = self.input_values(sys, t, q, v, eps)?;
+        self.states = self
+            .meters
+            .iter()
+            .zip(&u0)
+            .map(|(m, &u)| m.start(t, u))
+            .collect();
+        Ok(())
+    }
+
+    /// Take the inputs at the current state as the start of the hold over the next step,
+    /// without advancing the meters: the FMU master may have changed inputs or parameters at
+    /// the communication point.
+    pub fn resume(
+        &mut self,
+        sys: &mut System,
+        state: &State,
+        eps: f64,
+    ) -> Result<(), IntegratorError> {
+        if self.is_empty() {
+            return Ok(());
+        }
+        let u = self.input_values(sys, state.t, &state.q, &state.v, eps)?;
+        for (st, u) in self.states.iter_mut().zip(u) {
+            st.u = u;
+        }
+        Ok(())
+    }
+
+    /// Advance every meter to the accepted `state`.
+    pub fn step(
+        &mut self,
+        sys: &mut System,
+        state: &State,
+        eps: f64,
+    ) -> Result<(), IntegratorError> {
+        if self.is_empty() {
+            return Ok(());
+        }
+        let u = self.input_values(sys, state.t, &state.q, &state.v, eps)?;
+        for ((m, ms), u) in self.meters.iter_mut().zip(self.states.iter_mut()).zip(u) {
+            m.step(ms, state.t, u);
+        }
+        Ok(())
+    }
+
+    /// The meters' inputs (their acceleration channels) at (t, q, v).
+    fn input_values(
+        &self,
+        sys: &mut System,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        eps: f64,
+    ) -> Result<Vec<f64>, IntegratorError> {
+        super::observe_values(sys, self, &self.inputs, t, q, v, eps)
+    }
+
+    /// The meters' states, in the order of `outputs.comfort` (empty before the start).
+    pub fn states(&self) -> &[MeterState] {
+        &self.states
+    }
+
+    /// Take saved states (check them with [`Meters::fit`] first).
+    pub fn restore(&mut self, states: &[MeterState]) {
+        self.states = states.to_vec();
+    }
+
+    /// Back to not started.
+    pub fn clear(&mut self) {
+        self.states.clear();
     }
 
     /// Whether `states` fit these meters (a saved state of another model does not).

@@ -6,12 +6,14 @@ pub mod csv;
 pub mod meta;
 pub mod meters;
 pub mod plot;
+pub mod recorder;
 pub mod write;
 
 use crate::error::{IntegratorError, ModelError};
 use crate::integrators::Dynamics;
 use crate::system::System;
 use crate::units::{rate_of, Quantity};
+use meters::Meters;
 use std::path::PathBuf;
 
 /// What is wrong with a results file read back, or its sidecar written. `line` is 1-based (the
@@ -43,8 +45,7 @@ pub enum Source {
     Element { elem: usize, k: usize },
     /// Probe and derivative order (0..=2).
     Probe { probe: usize, order: u8 },
-    /// A ride-comfort meter's output: its state is the simulation's, not the system's, so
-    /// [`observe`] gives 0 for it and the simulation fills it in.
+    /// A ride-comfort meter's output, read from the meter's state ([`Meters::value`]).
     Meter {
         meter: usize,
         what: crate::metrics::meter::MeterOutput,
@@ -265,7 +266,14 @@ fn point(
     })
 }
 
-fn value(sys: &System, p: &Point, src: Source, q: &[f64], v: &[f64]) -> (f64, f64) {
+fn value(
+    sys: &System,
+    meters: &Meters,
+    p: &Point,
+    src: Source,
+    q: &[f64],
+    v: &[f64],
+) -> (f64, f64) {
     match src {
         Source::Dof { dof, order } => match order {
             0 => (p.y[dof], p.yd[dof]),
@@ -283,15 +291,16 @@ fn value(sys: &System, p: &Point, src: Source, q: &[f64], v: &[f64]) -> (f64, f6
                 _ => (w[2], f64::NAN),
             }
         }
-        Source::Meter { .. } => (0.0, 0.0),
+        Source::Meter { meter, what } => meters.value(meter, what),
     }
 }
 
-/// Values and first time derivatives of `channels` at (t, q, v). Values or rates that need more
-/// than Y'' (jerks, rates of accelerations) come from a central difference along the trajectory
-/// with step `eps`.
+/// Values and first time derivatives of `channels` at (t, q, v), meter channels from `meters`'
+/// states. Values or rates that need more than Y'' (jerks, rates of accelerations) come from a
+/// central difference along the trajectory with step `eps`.
 pub fn observe(
     sys: &mut System,
+    meters: &Meters,
     channels: &[Channel],
     t: f64,
     q: &[f64],
@@ -307,7 +316,7 @@ pub fn observe(
     let p0 = point(sys, t, q, v, &need_elem)?;
     let mut out: Vec<(f64, f64)> = channels
         .iter()
-        .map(|c| value(sys, &p0, c.source, q, v))
+        .map(|c| value(sys, meters, &p0, c.source, q, v))
         .collect();
     // Jerk channels' values are rates of accelerations.
     let needs_fd = out
@@ -333,8 +342,8 @@ pub fn observe(
             if let Source::Dof { dof, order: 3 } = c.source {
                 out[k] = ((pp.ydd[dof] - pm.ydd[dof]) / (2.0 * eps), f64::NAN);
             } else if out[k].1.is_nan() {
-                let (a, _) = value(sys, &pp, c.source, &qp, &vp);
-                let (b, _) = value(sys, &pm, c.source, &qm, &vm);
+                let (a, _) = value(sys, meters, &pp, c.source, &qp, &vp);
+                let (b, _) = value(sys, meters, &pm, c.source, &qm, &vm);
                 out[k].1 = (a - b) / (2.0 * eps);
             }
         }
@@ -366,6 +375,7 @@ fn finite(
 /// jerk is asked for): what the comfort meters need after every internal step.
 pub fn observe_values(
     sys: &mut System,
+    meters: &Meters,
     channels: &[Channel],
     t: f64,
     q: &[f64],
@@ -379,7 +389,7 @@ pub fn observe_values(
         .iter()
         .any(|c| matches!(c.source, Source::Dof { order: 3, .. }))
     {
-        return Ok(observe(sys, channels, t, q, v, eps)?
+        return Ok(observe(sys, meters, channels, t, q, v, eps)?
             .into_iter()
             .map(|x| x.0)
             .collect());
@@ -408,7 +418,7 @@ pub fn observe_values(
         let p = point(sys, t, q, v, &need_elem)?;
         channels
             .iter()
-            .map(|c| value(sys, &p, c.source, q, v).0)
+            .map(|c| value(sys, meters, &p, c.source, q, v).0)
             .collect()
     };
     finite(channels, t, out.iter().copied())?;

@@ -9,6 +9,7 @@ use crate::integrators::{State, Stats};
 use crate::interface::VarTable;
 use crate::model::{Initial, Model};
 use crate::output::meters::Meters;
+use crate::output::recorder::{Recorder, Set};
 use crate::output::Channel;
 use crate::system::System;
 use serde_json::Value;
@@ -38,15 +39,6 @@ pub(super) fn model_from_value(
     Ok(model)
 }
 
-/// The channels a simulation records and exports, and the meters that feed some of them.
-struct Outputs {
-    meters: Meters,
-    /// The model's output channels (results.csv columns).
-    channels: Vec<Channel>,
-    /// The FMU's output channels.
-    fmi: Vec<Channel>,
-}
-
 impl Simulation {
     /// Assemble a parsed model (`source` is its JSON before the trains are expanded).
     pub(super) fn from_value(
@@ -57,8 +49,9 @@ impl Simulation {
     ) -> Result<Simulation> {
         restart_time(&mut model, &source, base_dir, file)?;
         let mut sys = System::build(&model, base_dir, file)?;
-        let outputs = select_outputs(&mut sys, &model, &source, file)?;
-        let (table, param_values) = VarTable::build(&source, &model, &outputs.fmi, file)?;
+        let recorder = select_outputs(&mut sys, &model, &source, file)?;
+        let fmi = recorder.channels(Set::Fmi);
+        let (table, param_values) = VarTable::build(&source, &model, fmi, file)?;
         let n_in = table.n_inputs();
         let mut sim = Simulation {
             file: file.to_string(),
@@ -71,8 +64,7 @@ impl Simulation {
             },
             model,
             sys,
-            channels: outputs.channels,
-            fmi_outputs: outputs.fmi,
+            recorder,
             table,
             param_start: param_values.clone(),
             param_values,
@@ -80,10 +72,8 @@ impl Simulation {
             stats: Stats::default(),
             initialized: false,
             cache: None,
-            meters: outputs.meters,
-            meter_states: Vec::new(),
         };
-        sim.sys.keep_last_accel(!sim.meters.meters.is_empty());
+        sim.sys.keep_last_accel(sim.recorder.observes_steps());
         sim.probe_feedthrough()?;
         let o = &sim.model.options;
         let (t0, step, h) = (o.start_time, o.step, sim.step_used());
@@ -99,7 +89,7 @@ impl Simulation {
         let eps = self.fd_eps();
         crate::interface::feedthrough::find_feedthrough(
             &mut self.sys,
-            &self.fmi_outputs,
+            &self.recorder,
             &mut self.table,
             t,
             eps,
@@ -152,14 +142,14 @@ fn restart_time(model: &mut Model, source: &Value, base_dir: &Path, file: &str) 
     Ok(())
 }
 
-/// The meters, the recorded channels and the FMU's outputs, checked (unique names, sizes of the
-/// run, plots drawing recorded channels).
+/// The recorder of the meters, the recorded channels and the FMU's outputs, checked (unique
+/// names, sizes of the run, plots drawing recorded channels).
 fn select_outputs(
     sys: &mut System,
     model: &Model,
     source: &Value,
     file: &str,
-) -> std::result::Result<Outputs, ModelError> {
+) -> std::result::Result<Recorder, ModelError> {
     let meters = Meters::build(sys, model, file)?;
     crate::output::check_unique(sys, &meters.channels, file)?;
     let channels = crate::output::select(
@@ -175,11 +165,7 @@ fn select_outputs(
         Some(names) => crate::output::select(sys, &meters.channels, names, file, "$.fmi.outputs")?,
         None => channels.clone(),
     };
-    Ok(Outputs {
-        meters,
-        channels,
-        fmi,
-    })
+    Ok(Recorder::new(channels, fmi, meters))
 }
 
 /// Plots draw recorded channels only: an unknown name is a model error here, so that `check`

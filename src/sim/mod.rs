@@ -21,7 +21,7 @@ use crate::integrators::{driver::StepControl, Integrator, State, Stats};
 use crate::interface::{Experiment, InterfaceError, VarRef, VarTable, Variable};
 use crate::metrics::meter::MeterState;
 use crate::model::{Initial, Model};
-use crate::output::meters::Meters;
+use crate::output::recorder::{Recorder, Set};
 use crate::output::Channel;
 pub use crate::system::InputValue;
 use crate::system::System;
@@ -69,9 +69,8 @@ pub struct Simulation {
     source: Value,
     model: Model,
     sys: System,
-    /// The model's output channels (CSV), and the FMU's output channels.
-    channels: Vec<Channel>,
-    fmi_outputs: Vec<Channel>,
+    /// The output channels (results.csv's and the FMU's) and the comfort meters.
+    recorder: Recorder,
     table: VarTable,
     param_values: Vec<f64>,
     param_start: Vec<f64>,
@@ -82,9 +81,6 @@ pub struct Simulation {
     initialized: bool,
     /// FMU outputs (value, rate) at the current state.
     cache: Option<Vec<(f64, f64)>>,
-    /// Comfort meters, their input channels (one each), and their states.
-    meters: Meters,
-    meter_states: Vec<MeterState>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -164,7 +160,7 @@ impl Simulation {
     }
     /// The model's output channels (results.csv columns).
     pub fn channels(&self) -> &[Channel] {
-        &self.channels
+        self.recorder.channels(Set::Recorded)
     }
     /// Exposed variables; value reference = index. Parameters first (fmi section order), then
     /// inputs, then outputs.
@@ -307,12 +303,13 @@ impl Simulation {
         let mut sys = System::build(&model, &self.base_dir, &self.file)?;
         // A tunable options.step or end time set through fmi2SetReal meets the same bounds as
         // the model file (else a step of 1e-300 makes the next fmi2DoStep never return).
-        load::check_sizes(&mut sys, &model, &src, &self.file, self.channels.len())?;
+        let n_channels = self.recorder.channels(Set::Recorded).len();
+        load::check_sizes(&mut sys, &model, &src, &self.file, n_channels)?;
         if sys.nfree() != self.sys.nfree() {
             return Err(SimError::StructureChanged.into());
         }
         sys.set_inputs(self.sys.inputs().to_vec());
-        sys.keep_last_accel(!self.meters.meters.is_empty());
+        sys.keep_last_accel(self.recorder.observes_steps());
         self.sys = sys;
         self.integ = model.options.integrator.build();
         self.model = model;
@@ -396,16 +393,10 @@ impl Simulation {
         if self.cache.is_none() {
             self.ensure_state();
             let eps = self.fd_eps();
-            let mut vals = crate::output::observe(
-                &mut self.sys,
-                &self.fmi_outputs,
-                self.state.t,
-                &self.state.q,
-                &self.state.v,
-                eps,
-            )?;
-            self.meters
-                .fill(&self.meter_states, &self.fmi_outputs, &mut vals);
+            let (t, q, v) = (self.state.t, &self.state.q, &self.state.v);
+            let vals = self
+                .recorder
+                .sample(&mut self.sys, Set::Fmi, t, q, v, eps)?;
             self.cache = Some(vals);
         }
         Ok(self.cache.as_deref().unwrap_or(&[]))
@@ -435,14 +426,9 @@ impl Simulation {
             &self.base_dir,
             &self.file,
         )?;
-        let u0 = self.meter_input_values()?;
-        self.meter_states = self
-            .meters
-            .meters
-            .iter()
-            .zip(&u0)
-            .map(|(m, &u)| m.start(start_time, u))
-            .collect();
+        self.ensure_state();
+        let eps = self.fd_eps();
+        self.recorder.start(&mut self.sys, &self.state, eps)?;
         self.initialized = true;
         self.cache = None;
         Ok(())
@@ -464,22 +450,15 @@ impl Simulation {
             h: self.model.options.step,
             divergence_limit: self.model.options.divergence_limit,
         };
-        if !self.meters.meters.is_empty() {
-            // The meters' input right after the communication point: the master may have
-            // changed the inputs or parameters there, and the hold over the first step starts
-            // from it.
-            let u_now = self.meter_input_values()?;
-            for (st, u) in self.meter_states.iter_mut().zip(u_now) {
-                st.u = u;
-            }
+        if self.recorder.observes_steps() {
+            self.ensure_state();
         }
-        let events = self.sys.events();
         let eps = self.fd_eps();
-        let (meters, inputs, states) = (
-            &mut self.meters.meters,
-            &self.meters.inputs,
-            &mut self.meter_states,
-        );
+        // The observer takes the meters' inputs right after the communication point: the
+        // master may have changed the inputs or parameters there, and the hold over the first
+        // step starts from them.
+        let mut observer = self.recorder.stepping(&mut self.sys, &self.state, eps)?;
+        let events = self.sys.events();
         let r = crate::integrators::driver::advance_observed(
             &mut self.sys,
             self.integ.as_mut(),
@@ -488,16 +467,7 @@ impl Simulation {
             &events,
             ctl,
             &mut self.stats,
-            &mut |sys, st| {
-                if inputs.is_empty() {
-                    return Ok(());
-                }
-                let u = crate::output::observe_values(sys, inputs, st.t, &st.q, &st.v, eps)?;
-                for ((m, ms), u) in meters.iter_mut().zip(states.iter_mut()).zip(u) {
-                    m.step(ms, st.t, u);
-                }
-                Ok(())
-            },
+            &mut observer,
         );
         r.map_err(Error::from)
     }
@@ -506,16 +476,11 @@ impl Simulation {
     pub fn sample(&mut self) -> Result<Vec<f64>> {
         self.ensure_state();
         let eps = self.fd_eps();
-        let mut v = crate::output::observe(
-            &mut self.sys,
-            &self.channels,
-            self.state.t,
-            &self.state.q,
-            &self.state.v,
-            eps,
-        )?;
-        self.meters.fill(&self.meter_states, &self.channels, &mut v);
-        Ok(v.into_iter().map(|x| x.0).collect())
+        let (t, q, v) = (self.state.t, &self.state.q, &self.state.v);
+        let vals = self
+            .recorder
+            .sample(&mut self.sys, Set::Recorded, t, q, v, eps)?;
+        Ok(vals.into_iter().map(|x| x.0).collect())
     }
 
     /// Run from the start to the end time, sampling the output channels every output interval
@@ -525,7 +490,7 @@ impl Simulation {
         self.initialize(o.start_time)?;
         let dt = self.output_interval();
         let mut rec = crate::output::csv::Recording {
-            names: self.channels.iter().map(|c| c.name.clone()).collect(),
+            names: self.channels().iter().map(|c| c.name.clone()).collect(),
             ..Default::default()
         };
         rec.time.push(self.state.t);
@@ -569,7 +534,7 @@ impl Simulation {
             ..Default::default()
         };
         self.stats = Stats::default();
-        self.meter_states.clear();
+        self.recorder.reset();
         self.initialized = false;
         self.cache = None;
         self.sys.invalidate_all();
@@ -584,7 +549,7 @@ impl Simulation {
             params: self.param_values.clone(),
             inputs: self.sys.inputs().to_vec(),
             stats: self.stats,
-            meters: self.meter_states.clone(),
+            meters: self.recorder.meter_states().to_vec(),
         }
     }
 
@@ -601,7 +566,7 @@ impl Simulation {
             }
             .into());
         }
-        if s.initialized && !self.meters.fit(&s.meters) {
+        if s.initialized && !self.recorder.fits(&s.meters) {
             return Err(SimError::OtherMeters.into());
         }
         if s.params != self.param_values {
@@ -610,7 +575,7 @@ impl Simulation {
         self.sys.set_inputs(s.inputs.clone());
         self.state = s.integ.clone();
         self.stats = s.stats;
-        self.meter_states = s.meters.clone();
+        self.recorder.restore(&s.meters);
         self.initialized = s.initialized;
         self.sys.invalidate_all();
         self.cache = None;
@@ -641,23 +606,6 @@ impl Simulation {
     /// The finite-difference step of rates along the trajectory.
     fn fd_eps(&self) -> f64 {
         (1e-3 * self.model.options.step).max(1e-7)
-    }
-
-    /// The meters' inputs (their acceleration channels) at the current state.
-    fn meter_input_values(&mut self) -> Result<Vec<f64>> {
-        if self.meters.inputs.is_empty() {
-            return Ok(Vec::new());
-        }
-        self.ensure_state();
-        let eps = self.fd_eps();
-        Ok(crate::output::observe_values(
-            &mut self.sys,
-            &self.meters.inputs,
-            self.state.t,
-            &self.state.q,
-            &self.state.v,
-            eps,
-        )?)
     }
 
     fn ensure_state(&mut self) {

@@ -1,0 +1,136 @@
+//! The recorder: the output channels (results.csv's and the FMU's) and the comfort meters in one
+//! place. The time loop calls it after every accepted step (it is the
+//! [`Observer`](crate::integrators::driver::Observer) of `advance_to`): that is where the
+//! meters advance. [`Recorder::sample`] reads every channel at the current state, a meter
+//! channel from its meter's state.
+
+use super::meters::Meters;
+use super::Channel;
+use crate::error::IntegratorError;
+use crate::integrators::driver::Observer;
+use crate::integrators::State;
+use crate::metrics::meter::MeterState;
+use crate::system::System;
+
+/// Which channels to sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Set {
+    /// `outputs.channels`: the columns of results.csv.
+    Recorded,
+    /// The FMU's outputs (`fmi.outputs`, or the recorded channels).
+    Fmi,
+}
+
+/// The output channels and the comfort meters of a simulation.
+#[derive(Debug, Clone, Default)]
+pub struct Recorder {
+    channels: Vec<Channel>,
+    fmi: Vec<Channel>,
+    meters: Meters,
+}
+
+impl Recorder {
+    /// `channels`: results.csv's; `fmi`: the FMU's outputs; both may hold `meters`' channels.
+    pub fn new(channels: Vec<Channel>, fmi: Vec<Channel>, meters: Meters) -> Recorder {
+        Recorder {
+            channels,
+            fmi,
+            meters,
+        }
+    }
+
+    /// The channels of `set`.
+    pub fn channels(&self, set: Set) -> &[Channel] {
+        match set {
+            Set::Recorded => &self.channels,
+            Set::Fmi => &self.fmi,
+        }
+    }
+
+    /// The comfort meters.
+    pub fn meters(&self) -> &Meters {
+        &self.meters
+    }
+
+    /// Whether a meter needs the accelerations at every accepted state (then the system keeps
+    /// its last evaluation: the step after starts from that state).
+    pub fn observes_steps(&self) -> bool {
+        !self.meters.is_empty()
+    }
+
+    /// Values and rates of the channels of `set` at (t, q, v); `eps` is the finite-difference
+    /// step of rates along the trajectory.
+    pub fn sample(
+        &self,
+        sys: &mut System,
+        set: Set,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        eps: f64,
+    ) -> Result<Vec<(f64, f64)>, IntegratorError> {
+        super::observe(sys, &self.meters, self.channels(set), t, q, v, eps)
+    }
+
+    /// Start the meters at the initial state.
+    pub fn start(
+        &mut self,
+        sys: &mut System,
+        state: &State,
+        eps: f64,
+    ) -> Result<(), IntegratorError> {
+        if self.meters.is_empty() {
+            self.meters.clear();
+            return Ok(());
+        }
+        self.meters.start(sys, state.t, &state.q, &state.v, eps)
+    }
+
+    /// The observer of one `advance_to` from a communication point at `state`: the meters'
+    /// inputs are taken there first (the master may have changed inputs or parameters).
+    pub fn stepping(
+        &mut self,
+        sys: &mut System,
+        state: &State,
+        eps: f64,
+    ) -> Result<Stepping<'_>, IntegratorError> {
+        self.meters.resume(sys, state, eps)?;
+        Ok(Stepping {
+            meters: &mut self.meters,
+            eps,
+        })
+    }
+
+    /// The meters' states (saved with the FMU state).
+    pub fn meter_states(&self) -> &[MeterState] {
+        self.meters.states()
+    }
+
+    /// Whether saved meter states fit this recorder's meters.
+    pub fn fits(&self, states: &[MeterState]) -> bool {
+        self.meters.fit(states)
+    }
+
+    /// Take saved meter states (checked with [`Recorder::fits`]).
+    pub fn restore(&mut self, states: &[MeterState]) {
+        self.meters.restore(states);
+    }
+
+    /// The meters back to not started.
+    pub fn reset(&mut self) {
+        self.meters.clear();
+    }
+}
+
+/// The recorder's part of the time loop: advances the meters after each accepted step.
+#[derive(Debug)]
+pub struct Stepping<'a> {
+    meters: &'a mut Meters,
+    eps: f64,
+}
+
+impl Observer<System> for Stepping<'_> {
+    fn accepted(&mut self, sys: &mut System, state: &State) -> Result<(), IntegratorError> {
+        self.meters.step(sys, state, self.eps)
+    }
+}
