@@ -1111,3 +1111,65 @@ fn method_parses_with_defaults_and_checks() {
         assert_eq!(built.name(), tag, "{m:?}");
     }
 }
+
+/// Records the states it is handed; fails at call `fail_at` (1-based) if given.
+struct Recording {
+    seen: Vec<State>,
+    fail_at: Option<usize>,
+}
+
+impl super::driver::Observer<Linear> for Recording {
+    fn accepted(&mut self, _: &mut Linear, state: &State) -> Result<(), IntegratorError> {
+        if self.fail_at == Some(self.seen.len() + 1) {
+            return Err(IntegratorError::StepTooSmall {
+                t: state.t,
+                h_min: 0.0,
+            });
+        }
+        self.seen.push(state.clone());
+        Ok(())
+    }
+}
+
+#[test]
+fn observer_sees_every_accepted_step_and_its_error_fails_the_step() {
+    use super::driver::advance_observed;
+    let run = |fail_at| {
+        let mut sys = Linear::sdof(0.05, 2.0 * PI, |t| (3.0 * t).sin());
+        let mut integ = Method::Rk4.build();
+        let mut st = start(&[0.01], &[0.0]);
+        let mut stats = Stats::default();
+        let mut obs = Recording {
+            seen: Vec::new(),
+            fail_at,
+        };
+        // h = 0.01 to 0.1 with an event at 0.035: steps land on 0.035 and on the end exactly.
+        let r = advance_observed(
+            &mut sys,
+            integ.as_mut(),
+            &mut st,
+            0.1,
+            &[0.035],
+            ctl(0.01),
+            &mut stats,
+            &mut obs,
+        );
+        (r, st, stats, obs.seen)
+    };
+    let (r, st, stats, seen) = run(None);
+    r.unwrap();
+    // One call per accepted step, each with the state the step ended on.
+    assert_eq!(seen.len() as u64, stats.steps);
+    assert!(seen.windows(2).all(|w| w[0].t < w[1].t));
+    assert!(
+        seen.iter().any(|s| s.t == 0.035),
+        "the event step is observed"
+    );
+    assert_eq!(seen.last(), Some(&st));
+    // Failing at the third call: the error comes back and the state is the second step's.
+    let (r, st, _, seen2) = run(Some(3));
+    assert!(matches!(r, Err(IntegratorError::StepTooSmall { .. })));
+    assert_eq!(seen2.len(), 2);
+    assert_eq!(st.t, seen[1].t);
+    assert_eq!(st.q, seen[1].q);
+}

@@ -16,9 +16,9 @@ use crate::units::Quantity;
 /// The comfort meters of `outputs.comfort`.
 #[derive(Debug, Clone, Default)]
 pub struct Meters {
-    pub meters: Vec<Meter>,
+    meters: Vec<Meter>,
     /// Each meter's input channel.
-    pub inputs: Vec<Channel>,
+    inputs: Vec<Channel>,
     /// The channels they add (`<name>.weighted`, ...).
     pub channels: Vec<Channel>,
     /// Each meter's state: empty until [`Meters::start`].

@@ -79,10 +79,6 @@ impl Recorder {
         state: &State,
         eps: f64,
     ) -> Result<(), IntegratorError> {
-        if self.meters.is_empty() {
-            self.meters.clear();
-            return Ok(());
-        }
         self.meters.start(sys, state.t, &state.q, &state.v, eps)
     }
 
