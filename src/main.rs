@@ -567,7 +567,7 @@ fn simulate(model: &Path, out: &Path, save_state: Option<&Path>, quiet: bool) ->
         .map_err(|e| Error::io(out, format!("cannot create the output directory: {e}")))?;
     // Nothing the run writes may be what it reads: the model, its data files, or (for the state
     // file) one of the run's own files.
-    let plot_names = guideway::output::plot_files(&sim.model().outputs.plots, sim.file())
+    let plot_names = guideway::model::plots::plot_files(&sim.model().outputs.plots, sim.file())
         .map_err(Error::from)?;
     let csv = out.join("results.csv");
     let summary_path = out.join("summary.txt");

@@ -554,7 +554,7 @@ fn check_inner(text: &str, base_dir: &Path, run: bool, limits: Limits) -> Outcom
 /// output-size limits.
 pub fn check_loaded(sim: &Simulation) -> Option<String> {
     let plots = &sim.model().outputs.plots;
-    let files = match guideway::output::plot_files(plots, LABEL) {
+    let files = match guideway::model::plots::plot_files(plots, LABEL) {
         Ok(f) => f,
         Err(e) => {
             return Some(format!(
@@ -649,7 +649,7 @@ pub fn check_loaded(sim: &Simulation) -> Option<String> {
     None
 }
 
-/// Why plot file `f` (one of [`guideway::output::plot_files`]) is unsafe to write into an output
+/// Why plot file `f` (one of [`guideway::model::plots::plot_files`]) is unsafe to write into an output
 /// folder that already gets `seen` (lower-case) plots, if it is: it must be one plain name inside
 /// the folder (resolved lexically: exactly one normal path component), not hidden, no control
 /// characters, at most 255 bytes, none of [`OWN_FILES`] and not already written, ignoring case.

@@ -95,7 +95,7 @@ mod tests {
     use std::f64::consts::PI;
 
     /// Body (z, rx, ry) and axle (z).
-    fn body_axle() -> crate::system::DofMap {
+    fn body_axle() -> crate::dofs::DofMap {
         dofmap(&[("body", &["z", "rx", "ry"]), ("axle", &["z"])])
     }
 

@@ -185,9 +185,9 @@ impl Element for Span {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dofs::DofMap;
     use crate::elements::beam::linear_test::*;
     use crate::model::Node;
-    use crate::system::DofMap;
     use serde_json::json;
 
     const L: f64 = 24.0;

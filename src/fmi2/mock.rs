@@ -5,7 +5,7 @@
 use super::FmuModel;
 use crate::error::{Error, IntegratorError};
 use crate::interface::{Causality, Experiment, Variability, Variable};
-use crate::sim::InputValue;
+use crate::system::InputValue;
 use crate::units::Quantity;
 use serde::{Deserialize, Serialize};
 use std::path::Path;

@@ -6,7 +6,7 @@
 use super::spectra::RandomProfile;
 use crate::error::ModelError;
 use crate::model::table::{self, Table};
-pub use crate::model::Arg;
+use crate::model::Arg;
 use crate::model::Roughness;
 
 /// A scalar function with its first two derivatives with respect to its argument.

@@ -90,7 +90,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 // The model file's spec of a random profile; this module synthesizes the profile from it.
-pub use crate::model::random::{
+use crate::model::random::{
     ClassValue, Component, RandomSpec, Side, Spacing, SpectrumName, Synthesis,
 };
 

@@ -426,4 +426,3 @@ pub fn observe_values(
 }
 
 // The plot files' names are a check on the model file; the writers here use them.
-pub use crate::model::plots::{plot_files, MAX_FILE_NAME};

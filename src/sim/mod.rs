@@ -23,7 +23,7 @@ use crate::metrics::meter::MeterState;
 use crate::model::{Initial, Model};
 use crate::output::recorder::{Recorder, Set};
 use crate::output::Channel;
-pub use crate::system::InputValue;
+use crate::system::InputValue;
 use crate::system::System;
 use crate::units::UnitSystem;
 use serde::{Deserialize, Serialize};
