@@ -16,37 +16,9 @@ fn run(model: Value) -> guideway::output::csv::Recording {
     sim(model).run(|_| {}).unwrap()
 }
 
-const L: f64 = 25.0;
-const EI: f64 = 2.87e9;
-const MPL: f64 = 2303.0;
-
-#[allow(clippy::too_many_arguments)] // a test fixture: every argument is a knob of the case
-fn span_model(
-    modes: usize,
-    speed: f64,
-    extra_nodes: Vec<Value>,
-    extra_elements: Vec<Value>,
-    contacts: Vec<Value>,
-    end: f64,
-    step: f64,
-    method: Value,
-) -> Value {
-    let mut nodes = vec![json!({"name": "deck", "modes": modes})];
-    nodes.extend(extra_nodes);
-    let mut elements = vec![
-        json!({"type": "span", "name": "deck", "node": "deck", "length": L, "EI": EI, "mass_per_length": MPL}),
-    ];
-    elements.extend(extra_elements);
-    json!({
-        "units": "SI",
-        "nodes": nodes,
-        "elements": elements,
-        "guideways": [{"name": "line", "spans": ["deck"]}],
-        "constraints": contacts,
-        "options": {"integrator": method, "step": step, "end_time": end, "speed": speed},
-        "outputs": {"interval": end / 200.0, "channels": ["deck.midspan", "deck.q1", "deck.q2", "deck.q3"]}
-    })
-}
+#[path = "common/span.rs"]
+mod span;
+use span::{span_model, EI, L, MPL};
 
 /// Fryba (1999), Vibration of Solids and Structures under Moving Loads, sec. 1.3: an undamped
 /// simply supported beam under a constant force P moving at speed v; mode n obeys

@@ -34,38 +34,10 @@ fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
     v.into_iter().fold(0.0, |m: f64, x| m.max(x.abs()))
 }
 
-const L: f64 = 25.0;
-const EI: f64 = 2.87e9;
-const MPL: f64 = 2303.0;
-
-/// The span fixture of tests/validation_guideway.rs.
-#[allow(clippy::too_many_arguments)] // a test fixture: every argument is a knob of the case
-fn span_model(
-    modes: usize,
-    speed: f64,
-    extra_nodes: Vec<Value>,
-    extra_elements: Vec<Value>,
-    contacts: Vec<Value>,
-    end: f64,
-    step: f64,
-    method: Value,
-) -> Value {
-    let mut nodes = vec![json!({"name": "deck", "modes": modes})];
-    nodes.extend(extra_nodes);
-    let mut elements = vec![
-        json!({"type": "span", "name": "deck", "node": "deck", "length": L, "EI": EI, "mass_per_length": MPL}),
-    ];
-    elements.extend(extra_elements);
-    json!({
-        "units": "SI",
-        "nodes": nodes,
-        "elements": elements,
-        "guideways": [{"name": "line", "spans": ["deck"]}],
-        "constraints": contacts,
-        "options": {"integrator": method, "step": step, "end_time": end, "speed": speed},
-        "outputs": {"interval": end / 200.0, "channels": ["deck.midspan", "deck.q1", "deck.q2", "deck.q3"]}
-    })
-}
+// The span fixture of tests/validation_guideway.rs, one file for both.
+#[path = "../../tests/common/span.rs"]
+mod span;
+use span::{span_model, L, MPL};
 
 /// A mass rigidly riding on the deck (a massive contact point: C(t) rows under the mass, so
 /// the C' and C'' terms carry the Coriolis and centripetal inertia of the moving mass) against
