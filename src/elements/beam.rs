@@ -99,10 +99,7 @@ fn end_dofs(
     let Some(n) = node else {
         return Ok([None, None]);
     };
-    let info = ctx
-        .dofs
-        .node(n)
-        .ok_or_else(|| ModelError::new(ctx.file, path, format!("unknown node \"{n}\"")))?;
+    let info = ctx.node(n, path)?;
     let (wc, rc, sign) = plane.components();
     let w = ctx.dofs.index(n, wc).map(|i| (i, 1.0));
     let r = ctx.dofs.index(n, rc).map(|i| (i, sign));

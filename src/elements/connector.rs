@@ -50,13 +50,7 @@ pub fn point_functional(
     direction: &str,
     path: &str,
 ) -> Result<Lin, ModelError> {
-    let node = ctx.dofs.node(&p.node).ok_or_else(|| {
-        ModelError::new(
-            ctx.file,
-            format!("{path}.node"),
-            format!("unknown node \"{}\"", p.node),
-        )
-    })?;
+    let node = ctx.node(&p.node, &format!("{path}.node"))?;
     for (k, v) in p.offset.iter().enumerate() {
         if !v.is_finite() {
             return Err(ModelError::new(

@@ -64,13 +64,7 @@ impl ElementSpec for MassParams {
                 "must be > 0 (or give an inertia), got 0",
             ));
         }
-        let node = ctx.dofs.node(&p.node).ok_or_else(|| {
-            ModelError::new(
-                ctx.file,
-                format!("{path}.node"),
-                format!("unknown node \"{}\"", p.node),
-            )
-        })?;
+        let node = ctx.node(&p.node, &format!("{path}.node"))?;
         let mut diag = Vec::new();
         let mut z = None;
         for (k, c) in node.components.iter().enumerate() {

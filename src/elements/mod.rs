@@ -73,6 +73,15 @@ pub struct BuildCtx<'a> {
     pub file: &'a str,
 }
 
+impl BuildCtx<'_> {
+    /// Node `name`, or the error every element gives for an unknown one, at JSON path `path`.
+    pub fn node(&self, name: &str, path: &str) -> Result<&crate::dofs::NodeInfo, ModelError> {
+        self.dofs
+            .node(name)
+            .ok_or_else(|| ModelError::new(self.file, path, format!("unknown node \"{name}\"")))
+    }
+}
+
 /// One output channel of an element: suffix (`force`) and quantity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChannelSpec {

@@ -100,13 +100,7 @@ impl ElementSpec for RotorParams {
                 ))
             }
         };
-        let node = ctx.dofs.node(&p.node).ok_or_else(|| {
-            ModelError::new(
-                ctx.file,
-                format!("{path}.node"),
-                format!("unknown node \"{}\"", p.node),
-            )
-        })?;
+        let node = ctx.node(&p.node, &format!("{path}.node"))?;
         // (p, q) cyclic: x -> (ry, rz), y -> (rz, rx), z -> (rx, ry); -w x H = H (-w_q, w_p) on (p, q).
         let labels = match p.axis {
             Axis::X => ["ry", "rz"],

@@ -79,13 +79,7 @@ impl ElementSpec for SpanParams {
             p.mass_per_length,
         )?;
         let zeta = non_negative(ctx.file, &format!("{path}.damping_ratio"), p.damping_ratio)?;
-        let node = ctx.dofs.node(&p.node).ok_or_else(|| {
-            ModelError::new(
-                ctx.file,
-                format!("{path}.node"),
-                format!("unknown node \"{}\"", p.node),
-            )
-        })?;
+        let node = ctx.node(&p.node, &format!("{path}.node"))?;
         let modes: Vec<usize> = (0..node.components.len()).map(|k| node.first + k).collect();
         let omega = (1..=modes.len())
             .map(|n| (n as f64 * PI / length).powi(2) * (ei / mpl).sqrt())

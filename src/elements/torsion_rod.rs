@@ -68,10 +68,7 @@ fn end(
     let Some(n) = node else {
         return Ok(None);
     };
-    let info = ctx
-        .dofs
-        .node(n)
-        .ok_or_else(|| ModelError::new(ctx.file, path, format!("unknown node \"{n}\"")))?;
+    let info = ctx.node(n, path)?;
     ctx.dofs.index(n, comp).map(Some).ok_or_else(|| {
         ModelError::new(
             ctx.file,
