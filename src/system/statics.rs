@@ -44,6 +44,7 @@ fn solve_dense(sys: &mut System, t: f64) -> Result<Vec<f64>, IntegratorError> {
     // Checked at load too (`band` and the size checks); here so that no path reaches the
     // allocation.
     crate::limits::check_dense(n, JACOBIAN, INSTEAD).map_err(IntegratorError::TooLarge)?;
+    let mut last = false;
     for it in 0..ITERATIONS {
         sys.accel(t, &q, &zero, &mut a)?;
         let mut jac = nalgebra::DMatrix::<f64>::zeros(n, n);
@@ -70,6 +71,10 @@ fn solve_dense(sys: &mut System, t: f64) -> Result<Vec<f64>, IntegratorError> {
         if big < 1e-10 && it > 0 {
             return Ok(q);
         }
+        last = rounding_level(dq.iter().copied(), &q);
+    }
+    if last {
+        return Ok(q);
     }
     Err(not_converged(&a, t))
 }
@@ -89,6 +94,7 @@ fn solve_banded(sys: &mut System, t: f64) -> Result<Vec<f64>, IntegratorError> {
     let mut x = vec![0.0; n];
     let mut group: Vec<(usize, f64, f64)> = Vec::new();
     let stride = 2 * b + 1;
+    let mut last = false;
     for it in 0..ITERATIONS {
         sys.accel(t, &q, &zero, &mut a)?;
         let mut jac = BandLu::zeros(n, b);
@@ -132,6 +138,10 @@ fn solve_banded(sys: &mut System, t: f64) -> Result<Vec<f64>, IntegratorError> {
         if big < 1e-10 && it > 0 {
             return Ok(q);
         }
+        last = rounding_level(x.iter().copied(), &q);
+    }
+    if last {
+        return Ok(q);
     }
     Err(not_converged(&a, t))
 }
@@ -155,6 +165,17 @@ pub fn band(sys: &mut System, t: f64) -> Result<(Vec<usize>, usize), IntegratorE
     let b = crate::system::banded::bandwidth(&adj, &perm);
     crate::limits::check_band(n, b, JACOBIAN, INSTEAD).map_err(IntegratorError::TooLarge)?;
     Ok((perm, b))
+}
+
+/// Whether a Newton step is at rounding level against the solution's largest displacement.
+/// The per-DOF test above (relative, floored at 1e-6) cannot pass for a DOF whose true value is
+/// 0 (a symmetric vehicle's lateral DOFs) under residual noise from a stiff contact (Hertz
+/// wheels: ~1e-16 of the wheel load): the step then wanders at ~1e-13 m for ever. Checked only
+/// once the iterations are spent, so every solve that converged before still stops where it did.
+fn rounding_level(step: impl Iterator<Item = f64>, q: &[f64]) -> bool {
+    let scale = q.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let big = step.fold(0.0f64, |m, d| m.max(d.abs()));
+    scale > 0.0 && big <= 1e-10 * scale
 }
 
 fn singular(t: f64) -> IntegratorError {
