@@ -40,6 +40,7 @@ CSY = 32e3                     # [M] secondary lateral damper per bogie (N s/m)
 C_YAW, D_YAW = 2.5e5, 1.3      # [A] yaw damper per side (N s/m) and its lateral arm (m)
 CONICITY = 0.15                # [A] equivalent conicity of the linear geometry
 FLANGE = {"clearance": 0.0075, "angle": 1.2217, "stiffness": 3.0e7}  # [A] 70 degree flange
+C_NORMAL = 4.0e5               # [A] contact damping per wheel (N s/m): rails and pads lumped, zeta ~0.2 of the 181 Hz wheelset bounce
 SPEED = 160.0 / 3.6            # m/s
 CANT = math.asin(0.150 / 1.5)  # 150 mm over the 1.5 m rail spacing (rad)
 
@@ -61,7 +62,8 @@ def vehicle():
                         "inertia": I_WS, "position": xb + xw})
             els.append({"type": "wheelset", "name": w + "_c", "node": w, "conicity": CONICITY,
                         "r0": R0, "l0": L0, "position": xb + xw, "saturation": "she",
-                        "friction": 0.3, "flange": FLANGE})
+                        "friction": 0.3, "flange": FLANGE,
+                        "normal_damping": C_NORMAL})
             for side, sy in (("l", D_PRI), ("r", -D_PRI)):
                 a = {"node": bogie, "offset": [xw, sy, R0 - H_FRAME]}
                 b = {"node": w, "offset": [0.0, sy, 0.0]}
