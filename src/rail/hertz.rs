@@ -70,10 +70,16 @@ pub fn shape(a_curv: f64, b_curv: f64) -> Option<Shape> {
         }
         for _ in 0..100 {
             let mid = 0.5 * (lo + hi);
+            let stuck = mid == lo || mid == hi;
             if ba(mid) < ratio {
                 lo = mid;
             } else {
                 hi = mid;
+            }
+            // lo and hi adjacent (or equal): every further iteration leaves them as they are,
+            // so stopping here gives the 100 iterations' result bit for bit, in about 55.
+            if stuck {
+                break;
             }
         }
         0.5 * (lo + hi)
