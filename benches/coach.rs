@@ -12,6 +12,7 @@ mod common;
 use common::{examples_dir, median, BenchResult, Flags};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
+use guideway::interface::Causality;
 use guideway::modes::ramp::{ramp_down, RampSpec};
 use guideway::modes::{locus, Settings, Source};
 use guideway::sim::Simulation;
@@ -41,6 +42,12 @@ fn main() -> BenchResult<()> {
     let probe = Simulation::from_file(&model)?;
     let ndof = probe.system().nfree();
     let step = probe.model().options.step;
+    // The first output (body.y): compared bit for bit between the FMU and the engine.
+    let out = probe
+        .variables()
+        .iter()
+        .position(|v| v.causality == Causality::Output)
+        .ok_or("the coach has no output")?;
     drop(probe);
     println!(
         "== Coach (examples/rail/coach.json: {ndof} DOFs, Hertz wheels, SHE creep, flanges; rk4 h = {step} s; \
@@ -67,7 +74,7 @@ fn main() -> BenchResult<()> {
         }
         fmu_t.push(t0.elapsed().as_secs_f64());
         let mut v = [0.0];
-        inst.get_real(&[0], &mut v)?;
+        inst.get_real(&[out as u32], &mut v)?;
         check[0] = v[0];
         drop(inst);
 
@@ -80,7 +87,7 @@ fn main() -> BenchResult<()> {
         }
         nat_t.push(t0.elapsed().as_secs_f64());
         evals = sim.stats().evaluations - before;
-        check[1] = sim.get_real(0)?;
+        check[1] = sim.get_real(out)?;
     }
     let _ = std::fs::remove_dir_all(&dir);
     if check[0].to_bits() != check[1].to_bits() {
