@@ -4,6 +4,7 @@
 //! linear critical speed from `modes` bracketed by time integration just below and just above
 //! it, and the shipped curve example running to its end within the running-safety limits.
 
+use guideway::modes::ramp::{ramp_down, RampSpec};
 use guideway::modes::{locus, modes_at, Settings, Source};
 use guideway::output::csv::Recording;
 use guideway::Simulation;
@@ -279,6 +280,32 @@ fn linear_critical_speed_is_bracketed_by_time_runs_and_hunts_at_its_frequency() 
     // bogie's wheelbase and the yaw dampers slow it.
     let klingel = 1.1 * c.speed / (2.0 * std::f64::consts::PI * (0.46f64 * 0.75 / 0.15).sqrt());
     assert!(f_time < klingel, "{f_time} vs Klingel {klingel}");
+}
+
+#[test]
+fn ramp_down_with_flanges_and_saturation_keeps_the_cycle_above_the_linear_critical_speed() {
+    // The shipped nonlinearities (SHE saturation, flanges at 7.5 mm): above the linear critical
+    // speed (94.6 m/s from modes) straight running is unstable, so the cycle cannot die there;
+    // it is bounded by the flanges; well below, it dies (the README's full ramp: 72.5 m/s).
+    let src = Source::from_text(
+        &example("coach_tangent.json").to_string(),
+        Path::new("examples/rail"),
+        "coach_tangent.json",
+    )
+    .unwrap();
+    let spec = RampSpec {
+        from: 100.0,
+        to: 60.0,
+        stages: 3,
+        stage_time: 3.0,
+        dof: "w1.y".into(),
+        kick: 0.006,
+        threshold: 5e-4,
+    };
+    let r = ramp_down(&src, &spec).unwrap();
+    assert_eq!(r.critical, Some((60.0, 80.0)), "{:?}", r.stages);
+    let a = r.stages[0].amplitude;
+    assert!(a > 0.0075 && a < 0.0095, "flange-bounded cycle: {a}");
 }
 
 fn mean(v: &[f64]) -> f64 {
