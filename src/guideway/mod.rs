@@ -4,6 +4,7 @@
 pub mod irregularity;
 pub mod profile;
 pub mod spectra;
+pub mod speed_dof;
 
 /// One span of a line, placed along the track.
 #[derive(Debug, Clone, PartialEq)]
@@ -202,24 +203,48 @@ impl Motion {
         base_dir: &std::path::Path,
         file: &str,
     ) -> Result<Motion, crate::error::ModelError> {
-        let Some(spec) = &o.speed_table else {
-            return Ok(Motion::constant(o.speed));
+        let (t, v, path) = match (&o.speed_table, &o.speed_dof) {
+            (None, None) => return Ok(Motion::constant(o.speed)),
+            (Some(_), Some(_)) => {
+                return Err(crate::error::ModelError::new(
+                    file,
+                    "$.options.speed_dof",
+                    "give options.speed_table or options.speed_dof, not both",
+                ))
+            }
+            _ if o.speed != 0.0 => {
+                return Err(crate::error::ModelError::new(
+                    file,
+                    "$.options.speed",
+                    format!(
+                        "give options.speed or options.{}, not both (speed = {:e})",
+                        if o.speed_table.is_some() {
+                            "speed_table"
+                        } else {
+                            "speed_dof"
+                        },
+                        o.speed
+                    ),
+                ))
+            }
+            (Some(spec), None) => {
+                let path = "$.options.speed_table";
+                let table = crate::model::table::points_or_file(
+                    &spec.points,
+                    &spec.file,
+                    base_dir,
+                    file,
+                    path,
+                )?;
+                let t = table.breakpoints().to_vec();
+                let v: Vec<f64> = t.iter().map(|&tk| table.eval(tk).0).collect();
+                (t, v, path)
+            }
+            (None, Some(dof)) => {
+                let (t, v) = speed_dof::integrate(dof, o, file)?;
+                (t, v, "$.options.speed_dof")
+            }
         };
-        let path = "$.options.speed_table";
-        if o.speed != 0.0 {
-            return Err(crate::error::ModelError::new(
-                file,
-                "$.options.speed",
-                format!(
-                    "give options.speed or options.speed_table, not both (speed = {:e})",
-                    o.speed
-                ),
-            ));
-        }
-        let table =
-            crate::model::table::points_or_file(&spec.points, &spec.file, base_dir, file, path)?;
-        let t = table.breakpoints().to_vec();
-        let v: Vec<f64> = t.iter().map(|&tk| table.eval(tk).0).collect();
         let mut s = vec![0.0; t.len()];
         for k in 1..t.len() {
             s[k] = s[k - 1] + 0.5 * (v[k] + v[k - 1]) * (t[k] - t[k - 1]);
@@ -231,7 +256,11 @@ impl Motion {
         if let Some(k) = p.s.iter().position(|x| !x.is_finite()) {
             return Err(crate::error::ModelError::new(
                 file,
-                format!("{path}.points[{k}]"),
+                if path.ends_with("speed_table") {
+                    format!("{path}.points[{k}]")
+                } else {
+                    path.to_string()
+                },
                 format!("the distance travelled is not finite there ({:e})", p.s[k]),
             ));
         }

@@ -465,6 +465,11 @@ pub struct Options {
     /// are events. Default none (constant `speed`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed_table: Option<track::SpeedTable>,
+    /// Speed as a degree of freedom instead of `speed` or `speed_table`: integrated from a
+    /// tractive/braking force and the Davis resistance over the train's mass (see
+    /// `track::SpeedDof`). Default none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_dof: Option<track::SpeedDof>,
     /// Gravity along -z on every mass: `true` (standard gravity, 9.80665 m/s² or
     /// 386.0885827 in/s²), `false`, or g itself in the model's length unit per s² (e.g. 9.81).
     /// Default false.
@@ -521,6 +526,7 @@ impl Default for Options {
             end_time: default_end(),
             speed: 0.0,
             speed_table: None,
+            speed_dof: None,
             gravity: Gravity::default(),
             divergence_limit: default_limit(),
         }

@@ -21,6 +21,32 @@ pub fn quantity_of(model: &Model, tokens: &[String]) -> Option<Quantity> {
                 "[0]" => Some(Time),
                 _ => Some(Velocity),
             },
+            "speed_dof" => match key(2)? {
+                "v0" => Some(Velocity),
+                "mass" => Some(Mass),
+                "force" => Some(Force),
+                "step" => Some(Time),
+                "davis" => match key(3)? {
+                    "[0]" => Some(Force),
+                    "[1]" => Some(Damping),
+                    _ => Some(MassPerLength),
+                },
+                "force_table" => match key(5)? {
+                    "[1]" => Some(Force),
+                    _ => match model
+                        .options
+                        .speed_dof
+                        .as_ref()?
+                        .force_table
+                        .as_ref()?
+                        .against
+                    {
+                        super::track::ForceAgainst::Time => Some(Time),
+                        super::track::ForceAgainst::Speed => Some(Velocity),
+                    },
+                },
+                _ => None,
+            },
             "gravity" => Some(Acceleration),
             "divergence_limit" => Some(Length),
             _ => None,

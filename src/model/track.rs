@@ -150,3 +150,55 @@ pub struct SpeedTable {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
 }
+
+/// `options.speed_dof`: the vehicle frame's speed as a degree of freedom, `m dv/dt = F - R(v)`,
+/// with a tractive (> 0) or braking (< 0) force F (constant, or a table against time or speed)
+/// and the Davis running resistance `R = a + b v + c v²` (against the motion); the position is
+/// `x0 + ∫ v dt`. The equation does not depend on the vehicle's perturbation DOFs, so it is
+/// integrated once at load (RK4, 16 substeps per node) onto nodes `step` apart, with the speed
+/// linear between them (like `speed_table`); the speed stays >= 0 (braked to rest, the frame
+/// stays at rest while |F| <= a).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedDof {
+    /// Speed at `options.start_time` (length unit/s), >= 0.
+    pub v0: f64,
+    /// Mass the force accelerates (the train's, with its rotating masses' equivalent), > 0.
+    pub mass: f64,
+    /// Constant tractive (> 0) or braking (< 0) force (force unit), added to the table's.
+    /// Default 0.
+    #[serde(default)]
+    pub force: f64,
+    /// Force table instead of (or on top of) `force`. Default none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force_table: Option<ForceTable>,
+    /// Davis coefficients [a, b, c] of the running resistance `a + b v + c v²` (force,
+    /// force·s/length, force·s²/length²), each >= 0. Default [0, 0, 0].
+    #[serde(default)]
+    pub davis: [f64; 3],
+    /// Time between the nodes of the integrated speed (s), > 0; the nodes are events.
+    /// Default 0.01 s.
+    #[serde(default = "default_speed_dof_step")]
+    pub step: f64,
+}
+
+fn default_speed_dof_step() -> f64 {
+    0.01
+}
+
+/// What a force table's abscissa is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ForceAgainst {
+    Time,
+    Speed,
+}
+
+/// A tractive/braking force table: [x, F] points inline, x time or speed, linear between the
+/// points and constant beyond the ends.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ForceTable {
+    pub against: ForceAgainst,
+    pub points: Vec<[f64; 2]>,
+}
