@@ -48,6 +48,8 @@ const ERROR: fmi2Status = fmi2Status_fmi2Error;
 
 const EX_A: &str = "examples/problem2_elevated_guideway.json";
 const EX_B: &str = "examples/problem1_lateral_transient.json";
+/// The rail FMU (wheelsets, curved track, torsional actuator inputs).
+const EX_C: &str = "examples/rail/coach_active.json";
 
 // ---------------------------------------------------------------------------------------------
 // Loading an FMU with libloading.
@@ -144,6 +146,10 @@ fn fmu_a() -> &'static Path {
 fn fmu_b() -> &'static Path {
     static P: OnceLock<PathBuf> = OnceLock::new();
     P.get_or_init(|| exported(&root().join(EX_B), "b", "FMI_FUZZ_FMU_B"))
+}
+fn fmu_c() -> &'static Path {
+    static P: OnceLock<PathBuf> = OnceLock::new();
+    P.get_or_init(|| exported(&root().join(EX_C), "c", "FMI_FUZZ_FMU_C"))
 }
 
 /// How the reference model sees a variable (from the engine's variable list, the same list
@@ -501,7 +507,7 @@ struct Progress {
 }
 
 struct Fuzzer<'a> {
-    fmus: [&'a Fmu; 2],
+    fmus: [&'a Fmu; 3],
     rng: Rng,
     insts: Vec<LiveInst>,
     states: Vec<LiveState>,
@@ -596,13 +602,13 @@ impl Fuzzer<'_> {
     }
 
     fn instantiate(&mut self) -> Result<(), String> {
-        let k = self.rng.below(2);
+        let k = self.rng.below(3);
         let fmu = self.fmus[k];
         let sink = Box::new(Sink::default());
         let variant = self.rng.below(10);
         let good_guid = fmu.guid.clone();
         let bad_guid = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
-        let other_guid = self.fmus[1 - k].guid.clone();
+        let other_guid = self.fmus[(k + 1) % 3].guid.clone();
         let bad_uri = CString::new("http://example.com/resources").unwrap();
         let missing = CString::new("file:///nonexistent/fmu/resources").unwrap();
         let (ty, guid, uri): (fmi2Type, &CStr, Option<&CStr>) = match variant {
@@ -684,7 +690,7 @@ impl Fuzzer<'_> {
     /// such a pointer, and no live instance may hear of it (nor change: the reference keeps
     /// judging them afterwards).
     fn dead_instance(&mut self) -> Result<(), String> {
-        let mut k = self.rng.below(2);
+        let mut k = self.rng.below(3);
         // What the magic-number check of old took for an instance.
         let fake = [0x4757_494e_5354_0001_u64; 16];
         let n = self.insts.len();
@@ -727,7 +733,7 @@ impl Fuzzer<'_> {
             }
             7 if n > 0 => {
                 let x = &self.insts[self.rng.below(n)];
-                k = 1 - x.fmu;
+                k = (x.fmu + 1) % 3;
                 (x.c, "a live instance of the other FMU")
             }
             _ => (fake[1..].as_ptr() as fmi2Component, "buffer + 8"),
@@ -848,7 +854,7 @@ impl Fuzzer<'_> {
 
     /// Any function with a NULL instance: refused with fmi2Error, no crash.
     fn null_instance(&mut self) -> Result<(), String> {
-        let api = &self.fmus[self.rng.below(2)].api;
+        let api = &self.fmus[self.rng.below(3)].api;
         let which = self.rng.below(12);
         let n = std::ptr::null_mut();
         self.note(format!("NULL instance, function {which}"));
@@ -1681,13 +1687,14 @@ fn seed_of(base: u64, k: u64) -> u64 {
 fn fuzz(first: u64, n: u64, seed: u64, watchdog: Duration) -> Figures {
     let a = Arc::new(Fmu::open(fmu_a(), &root().join(EX_A)));
     let b = Arc::new(Fmu::open(fmu_b(), &root().join(EX_B)));
+    let c = Arc::new(Fmu::open(fmu_c(), &root().join(EX_C)));
     let progress = Arc::new(Progress {
         calls: AtomicU64::new(0),
         trace: Mutex::new(Vec::new()),
     });
     let (tx, rx) = std::sync::mpsc::channel();
     let worker = {
-        let (a, b, progress) = (a.clone(), b.clone(), progress.clone());
+        let (a, b, c, progress) = (a.clone(), b.clone(), c.clone(), progress.clone());
         std::thread::spawn(move || {
             let mut fig = Figures::default();
             for k in first..first + n {
@@ -1696,7 +1703,7 @@ fn fuzz(first: u64, n: u64, seed: u64, watchdog: Duration) -> Figures {
                 let mut rng = Rng(s);
                 let len = 10 + rng.below(60);
                 let mut fz = Fuzzer {
-                    fmus: [&a, &b],
+                    fmus: [&a, &b, &c],
                     rng,
                     insts: Vec::new(),
                     states: Vec::new(),
