@@ -243,9 +243,13 @@ fn input_quantity_and_description(inp: &FmiInput) -> (Quantity, String) {
             ..
         } => (
             force_or_moment(direction),
-            description
-                .clone()
-                .unwrap_or_else(|| "actuator force, positive pushes the ends apart".into()),
+            description.clone().unwrap_or_else(|| {
+                if is_rotation(direction) {
+                    format!("actuator torque about {direction}, positive turns b against a")
+                } else {
+                    "actuator force, positive pushes the ends apart".into()
+                }
+            }),
         ),
         FmiInput::Displacement {
             dof, description, ..

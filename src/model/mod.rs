@@ -683,7 +683,8 @@ pub enum FmiInput {
         #[serde(default)]
         description: Option<String>,
     },
-    /// An actuator force between two attachment points; positive pushes the ends apart.
+    /// An actuator force between two attachment points, positive pushing the ends apart; along
+    /// rx, ry or rz a torque between the two nodes, positive turning b against a.
     Actuator {
         #[schemars(pattern(crate::model::names::NAME_PATTERN))]
         name: String,

@@ -24,7 +24,8 @@ from fmpy.validation import validate_fmu
 
 REPO = Path(__file__).resolve().parents[2]
 GUIDEWAY = Path(os.environ.get("GUIDEWAY_BIN", REPO / "target" / "release" / "guideway"))
-EXAMPLES = sorted((REPO / "examples").glob("*.json"))
+# The paper's problems and the rail vehicles (examples/rail: wheelsets, curved track, actuators).
+EXAMPLES = sorted((REPO / "examples").glob("*.json")) + sorted((REPO / "examples" / "rail").glob("*.json"))
 
 if not GUIDEWAY.is_file():
     pytest.skip(f"{GUIDEWAY} missing: run `cargo build --release`", allow_module_level=True)
