@@ -17,17 +17,23 @@ mod common;
 use common::{root, runtime};
 
 const EXAMPLE: &str = "examples/rail/coach_active.json";
+/// h-coach's Manchester benchmark coach (3-D wheelsets, cant, irregularities) with its `fmi`
+/// section: the same actuator inputs.
+const COACH: &str = "examples/rail/coach.json";
 const H: f64 = 2e-3;
 /// 1.2 s: the leading wheelset enters the transition at 0.64 s (a track event on the way).
 const STEPS: usize = 600;
 
 fn fmu() -> &'static Path {
     static FMU: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
-    FMU.get_or_init(|| {
-        let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("coach_active.fmu");
-        guideway::fmu::export_with_runtime(&root().join(EXAMPLE), &out, None, &runtime()).unwrap();
-        out
-    })
+    FMU.get_or_init(|| export(EXAMPLE))
+}
+
+fn export(example: &str) -> PathBuf {
+    let name = Path::new(example).file_stem().unwrap().to_string_lossy();
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}.fmu"));
+    guideway::fmu::export_with_runtime(&root().join(example), &out, None, &runtime()).unwrap();
+    out
 }
 
 fn vrs(sim: &Simulation, c: Causality) -> Vec<u32> {
@@ -47,8 +53,18 @@ fn input(j: usize, k: usize) -> f64 {
 
 #[test]
 fn the_coach_fmu_steps_with_inputs_bit_for_bit_like_the_engine() {
-    let import: Fmi2Import = fmi::import::from_path(fmu()).unwrap();
-    let mut native = Simulation::from_file(&root().join(EXAMPLE)).unwrap();
+    steps_with_inputs_bit_for_bit(fmu(), EXAMPLE, STEPS);
+}
+
+/// 0.3 s of the benchmark coach (static initial state, irregularities, 3-D contact).
+#[test]
+fn the_benchmark_coach_fmu_steps_with_inputs_bit_for_bit_like_the_engine() {
+    steps_with_inputs_bit_for_bit(&export(COACH), COACH, 150);
+}
+
+fn steps_with_inputs_bit_for_bit(fmu: &Path, example: &str, steps: usize) {
+    let import: Fmi2Import = fmi::import::from_path(fmu).unwrap();
+    let mut native = Simulation::from_file(&root().join(example)).unwrap();
     let (outs, ins) = (
         vrs(&native, Causality::Output),
         vrs(&native, Causality::Input),
@@ -61,7 +77,7 @@ fn the_coach_fmu_steps_with_inputs_bit_for_bit_like_the_engine() {
     native.initialize(0.0).unwrap();
     let mut a = vec![0.0; outs.len()];
     let mut moved = 0.0f64;
-    for k in 0..STEPS {
+    for k in 0..steps {
         let u: Vec<f64> = (0..ins.len()).map(|j| input(j, k)).collect();
         inst.set_real(&ins, &u).unwrap();
         for (j, &vr) in ins.iter().enumerate() {

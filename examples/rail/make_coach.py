@@ -135,7 +135,31 @@ def curve():
         "outputs": {"interval": 0.01, "channels": chans, "plots": plots,
                     "comfort": [{"name": "floor_y", "channel": "body.y.acc", "weighting": "Wd",
                                  "tau": 1.0}]},
+        "fmi": fmi_section(ws),
     }
+
+
+def fmi_section(ws):
+    """What the coach's FMU exposes to an active-suspension controller (h-active): secondary
+    lateral actuators and active yaw dampers car body - bogie, a steering torque on each
+    wheelset against its bogie; outputs: the model's channels."""
+    bogies = (("bf", A), ("br", -A))
+    inputs = []
+    for bogie, xb in bogies:
+        inputs.append({"type": "actuator", "name": f"f_lat_{bogie}", "direction": "y",
+                       "a": {"node": "body", "offset": [xb, 0.0, H_SEC - H_BODY]},
+                       "b": {"node": bogie, "offset": [0.0, 0.0, H_SEC - H_FRAME]},
+                       "description": f"secondary lateral actuator car body - {bogie} (N), positive pushes the bogie left"})
+        inputs.append({"type": "actuator", "name": f"t_yaw_{bogie}", "direction": "rz",
+                       "a": {"node": "body"}, "b": {"node": bogie},
+                       "description": f"active yaw damper car body - {bogie} (N m), positive turns the bogie left against the body"})
+    for k, w in enumerate(ws):
+        bogie = bogies[k // 2][0]
+        inputs.append({"type": "actuator", "name": f"t_steer_{w}", "direction": "rz",
+                       "a": {"node": bogie}, "b": {"node": w},
+                       "description": f"steering torque on {w} against {bogie} (N m), positive turns the wheelset left"})
+    return {"parameters": [{"name": "speed", "path": "options.speed", "description": "forward speed (m/s)"}],
+            "inputs": inputs}
 
 
 def tangent():
