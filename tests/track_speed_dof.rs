@@ -252,3 +252,29 @@ fn bad_speed_dofs_are_refused_with_path_and_value() {
         .unwrap();
     assert!(e.to_string().contains("$.options.speed_dof"), "{e}");
 }
+
+/// The curved track sees the same motion: in a curve of radius R the uncompensated lateral
+/// acceleration of a mass is v(t)² / R with v = v0 + F t/m from the speed DOF.
+#[test]
+fn the_track_follows_the_speed_dof() {
+    let (v0, f, r) = (20.0, 2.0e4, 800.0);
+    let m = json!({
+        "units": "SI",
+        "nodes": [{"name": "body", "components": ["y"]}],
+        "elements": [
+            {"type": "mass", "name": "car", "node": "body", "mass": 1000.0},
+            {"type": "spring", "b": {"node": "body"}, "direction": "y", "k": 1.0e6, "c": 1.0e4}
+        ],
+        "track": {"segments": [{"type": "curve", "length": 1.0e4, "radius": r}]},
+        "options": {"integrator": {"method": "rk4"}, "step": 1.0e-3, "end_time": 10.0,
+                    "speed_dof": {"v0": v0, "mass": M, "force": f}},
+        "outputs": {"interval": 0.1, "channels": ["car.lateral_acc"]}
+    });
+    let mut sim = Simulation::from_json_str(&m.to_string(), Path::new("."), "dof.json").unwrap();
+    let rec = sim.run(|_| {}).unwrap();
+    let a = rec.column("car.lateral_acc").unwrap();
+    for (i, &t) in rec.time.iter().enumerate() {
+        let v: f64 = v0 + f * t / M;
+        close(a[i], v * v / r, 1e-12, "lateral_acc");
+    }
+}
