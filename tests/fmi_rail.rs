@@ -197,3 +197,50 @@ fn a_torsional_actuator_input_is_a_torque_pair() {
         "{p3}"
     );
 }
+
+/// A speed table read from a CSV file travels inside the FMU (it was not packed: the FMU could
+/// not be instantiated), and the FMU then runs like the engine.
+#[test]
+fn a_speed_table_file_is_packed_into_the_fmu() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("v.csv"), "0,10\n5,20\n").unwrap();
+    let model = serde_json::json!({
+        "units": "SI",
+        "nodes": [{"name": "body", "components": ["z"]}, {"name": "road", "components": ["z"]}],
+        "elements": [
+            {"type": "mass", "node": "body", "mass": 100.0},
+            {"type": "spring", "a": {"node": "road"}, "b": {"node": "body"}, "direction": "z", "k": 1.0e4}
+        ],
+        "roughness": [{"name": "wave", "type": "sine_x", "amplitude": 0.01, "wavenumber": 0.5}],
+        "constraints": [{"type": "prescribed", "dof": "road.z", "function": "wave", "x0": 0.0}],
+        "options": {"step": 1e-3, "end_time": 1.0, "speed_table": {"file": "v.csv"}},
+        "outputs": {"interval": 0.01, "channels": ["road.z", "body.z"]}
+    });
+    let path = dir.path().join("m.json");
+    std::fs::write(&path, model.to_string()).unwrap();
+    let out = dir.path().join("m.fmu");
+    guideway::fmu::export_with_runtime(&path, &out, None, &runtime()).unwrap();
+    let import: Fmi2Import = fmi::import::from_path(&out).unwrap();
+    let mut inst = import.instantiate_cs("m", false, true).unwrap();
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst.exit_initialization_mode().unwrap();
+    let mut native = Simulation::from_file(&path).unwrap();
+    native.initialize(0.0).unwrap();
+    let outs = vrs(&native, Causality::Output);
+    let mut a = vec![0.0; outs.len()];
+    for k in 0..100 {
+        inst.do_step(k as f64 * 0.01, 0.01, true).unwrap();
+        native.advance_to(k as f64 * 0.01 + 0.01).unwrap();
+    }
+    inst.get_real(&outs, &mut a).unwrap();
+    for (j, &vr) in outs.iter().enumerate() {
+        assert_eq!(
+            a[j].to_bits(),
+            native.get_real(vr as usize).unwrap().to_bits()
+        );
+    }
+    // The road moved as the table says: road.z = 0.01 sin(0.5 x), x = 10 t + t² (v = 10 + 2 t).
+    let z = native.get_real(outs[0] as usize).unwrap();
+    assert!((z - 0.01 * (0.5f64 * 11.0).sin()).abs() < 1e-12, "{z}");
+}

@@ -243,6 +243,9 @@ fn data_file_refs(sim: &Simulation) -> Vec<(String, PathBuf)> {
     if let crate::model::Initial::File { file } = &m.initial {
         out.push(("$.initial.file".into(), PathBuf::from(file)));
     }
+    if let Some(f) = m.options.speed_table.as_ref().and_then(|t| t.file.as_ref()) {
+        out.push(("$.options.speed_table.file".into(), PathBuf::from(f)));
+    }
     out
 }
 

@@ -24,6 +24,14 @@ pub fn data_files_of(model: &Model) -> Vec<PathBuf> {
     if let Initial::File { file } = &model.initial {
         out.push(PathBuf::from(file));
     }
+    if let Some(f) = model
+        .options
+        .speed_table
+        .as_ref()
+        .and_then(|t| t.file.as_ref())
+    {
+        out.push(PathBuf::from(f));
+    }
     out.sort();
     out.dedup();
     out
