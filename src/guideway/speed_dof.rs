@@ -83,7 +83,8 @@ pub fn integrate(
     };
     let (t0, t1) = (o.start_time, o.end_time);
     let nodes = ((t1 - t0) / step).ceil() + 1.0;
-    if !(nodes <= MAX_NODES) {
+    // NaN (a non-finite span) is refused with the rest.
+    if nodes.is_nan() || nodes > MAX_NODES {
         return Err(ModelError::new(
             file,
             format!("{PATH}.step"),
