@@ -33,6 +33,7 @@ pub mod model;
 pub mod modes;
 pub mod output;
 pub mod rail;
+pub mod report;
 pub mod sim;
 pub mod sweep;
 pub mod system;

@@ -97,6 +97,20 @@ enum Cmd {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Also write DIR/report.html (see `guideway report`).
+        #[arg(long)]
+        report: bool,
+    },
+    /// Write DIR/report.html, one self-contained page (no network needed) of a run folder
+    /// (summary, interactive time histories, ride comfort, an animation of the vehicle over the
+    /// guideway: the model is run again for it) or of a sweep folder (metrics against the first
+    /// parameter, envelope, limits).
+    Report {
+        dir: PathBuf,
+        /// The model file, for the animation (default: the one results.meta.json names, read
+        /// relative to the current folder, if it is still the file the run used).
+        #[arg(long)]
+        model: Option<PathBuf>,
     },
     /// Run a model over a grid of parameter values (or a list of cases, or N seeds each), in
     /// parallel, resumably: DIR/cases.csv, summary.txt, plots.
@@ -115,6 +129,9 @@ enum Cmd {
         /// cases, metrics, version) and exit.
         #[arg(long)]
         print_fingerprint: bool,
+        /// Also write DIR/report.html (see `guideway report`).
+        #[arg(long)]
+        report: bool,
     },
     /// Modal analysis: the equations linearized about the static equilibrium (or the initial
     /// state); eigenvalues, natural and damped frequencies, damping ratios, mode shapes:
@@ -328,6 +345,7 @@ fn write_dirs(cmd: &Cmd) -> Vec<PathBuf> {
             d
         }
         Cmd::Sweep { args, .. } => vec![args.out.clone()],
+        Cmd::Report { dir, .. } => vec![dir.clone()],
         Cmd::ContactTable { out, .. } => vec![out.clone()],
         Cmd::Modes(a) => vec![a.out.clone()],
         Cmd::CriticalSpeed(a) => vec![a.out.clone()],
@@ -392,14 +410,25 @@ fn run(cli: Cli) -> Result<()> {
             out,
             save_state,
             quiet,
-        } => simulate(&model, &out, save_state.as_deref(), quiet),
+            report,
+        } => simulate_and_report(&model, &out, save_state.as_deref(), quiet, report),
+        Cmd::Report { dir, model } => {
+            report_written(guideway::report::write_report(&dir, model.as_deref())?)
+        }
         Cmd::Sweep {
             args,
             jobs,
             quiet,
             print_cases,
             print_fingerprint,
-        } => sweep(&args, jobs, quiet, print_cases, print_fingerprint),
+            report,
+        } => {
+            sweep(&args, jobs, quiet, print_cases, print_fingerprint)?;
+            if report && !print_cases && !print_fingerprint {
+                sweep_report(&args)?;
+            }
+            Ok(())
+        }
         Cmd::Check { model } => check(&model),
         Cmd::Modes(a) => modes(&a),
         Cmd::CriticalSpeed(a) => critical_speed(&a),
@@ -807,6 +836,44 @@ fn sweep(
     for f in &rep.files {
         outln!("wrote {}", f.display());
     }
+    Ok(())
+}
+
+/// `guideway simulate`, then its report when asked for.
+fn simulate_and_report(
+    model: &Path,
+    out: &Path,
+    save_state: Option<&Path>,
+    quiet: bool,
+    report: bool,
+) -> Result<()> {
+    simulate(model, out, save_state, quiet)?;
+    if report {
+        report_written(guideway::report::write_run_report(out, Some(model))?)?;
+    }
+    Ok(())
+}
+
+/// The report of the sweep just run, decorated as its plots are.
+fn sweep_report(args: &guideway::sweep::SweepArgs) -> Result<()> {
+    let plot = guideway::sweep::SweepSpec::from_args(args)?.plot;
+    let opts = guideway::report::sweep::PlotOptions {
+        limits: plot.limits,
+        marks: plot.marks,
+        x_scale: plot.x_scale,
+        x_label: plot.x_label,
+    };
+    let p = guideway::report::sweep::write_sweep_report(&args.out, Some(&opts))?;
+    report_written((p, vec![]))
+}
+
+/// Prints the report's warnings and its path and size.
+fn report_written((path, warnings): (PathBuf, Vec<String>)) -> Result<()> {
+    for w in warnings {
+        warn(format_args!("warning: {w}"));
+    }
+    let size = std::fs::metadata(&path).map_or(0, |m| m.len());
+    outln!("wrote {} ({} kB)", path.display(), size.div_ceil(1000));
     Ok(())
 }
 

@@ -31,7 +31,7 @@ LAYERS = [
     ["output"],
     ["interface"],  # FMI variable vocabulary shared by fmu and fmi2
     ["sim"],  # the facade
-    ["sweep", "fmu", "modes"],
+    ["sweep", "fmu", "modes", "report"],  # report: the HTML report (issue 15)
     ["fmi2"],
     ["main", "bin"],
 ]
