@@ -4,8 +4,11 @@
 #     source "$(dirname "$0")/lib/env.sh"
 #
 # It makes sure that
-#   1. libclang is present (bindgen, used by fmi-sys, needs it), and xmllint (libxml2-utils: the
-#      FMI 2.0 XSD check of tests/python/test_xsd.py); installed with apt when we are root;
+#   1. libclang is present (bindgen, used by fmi-sys, needs it), xmllint (libxml2-utils: the
+#      FMI 2.0 XSD check of tests/python/test_xsd.py), Chromium and its driver (chromium,
+#      chromium-driver: the report's browser test, tests/python/test_report.py) and libtbb.so.12
+#      (libtbb12: ecospy's native library loads it); installed with apt when we are root;
+#      ecospy's bundled proxyfmu binary gets its run bit (the wheel ships it without);
 #   2. REPO/.venv exists and holds exactly tests/requirements.txt (reinstalled only when that file,
 #      or the interpreter, changes: a hash stamp is kept inside .venv);
 #   3. VENV_PY points at the venv's python, .venv/bin is first on PATH, REPO is exported.
@@ -74,6 +77,29 @@ _gw_ensure_xmllint() {
     _gw_apt_install libxml2-utils
 }
 
+_gw_ensure_chromium() {
+    [[ -x /usr/bin/chromium && -x /usr/bin/chromedriver ]] && return 0
+    _gw_apt_install chromium chromium-driver
+}
+
+# What ecospy's libecosc.so really loads: libtbb.so.12 on the loader's path.
+_gw_ensure_tbb() {
+    if command -v ldconfig >/dev/null 2>&1 && ldconfig -p 2>/dev/null | grep -q 'libtbb\.so\.12 '; then
+        return 0
+    fi
+    [[ -e /usr/lib/x86_64-linux-gnu/libtbb.so.12 || -e /lib/x86_64-linux-gnu/libtbb.so.12 ]] && return 0
+    _gw_apt_install libtbb12
+}
+
+# ecospy's wheel ships its proxyfmu binary (out-of-process FMUs) without the run bit.
+_gw_ecospy_proxyfmu() {
+    local f
+    for f in "$1"/lib/python3*/site-packages/ecospy/binaries/proxyfmu; do
+        [[ -f "$f" && ! -x "$f" ]] && chmod +x "$f"
+    done
+    return 0
+}
+
 _gw_make_venv() {
     local py="$1" venv="$2"
     rm -rf "$venv"
@@ -124,11 +150,14 @@ _gw_ensure_venv() {
             || return 1
         echo "$want" >"$stamp"
     fi
+    _gw_ecospy_proxyfmu "$venv"
 }
 
 _gw_env_main() {
     _gw_ensure_libclang || return 1
     _gw_ensure_xmllint || return 1
+    _gw_ensure_chromium || return 1
+    _gw_ensure_tbb || return 1
     # Two scripts started together must not build the same venv at once.
     if command -v flock >/dev/null 2>&1; then
         local lockfd lock
