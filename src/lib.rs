@@ -15,7 +15,8 @@
 //! 6. [`output`]: channels, CSV and plots.
 //! 7. `interface`: the FMI variable vocabulary shared by `fmu` and `fmi2` (leaving `sim`).
 //! 8. [`sim`]: the facade that the CLI, the sweep and the FMI layer use.
-//! 9. [`sweep`], [`fmu`] (the FMU exporter), [`modes`] (modal analysis, critical speeds). 10. [`fmi2`] (the FMI 2.0 entry points).
+//! 9. [`sweep`], [`fmu`] (the FMU exporter), [`modes`] (modal analysis, critical speeds),
+//!    [`report`] (the HTML report). 10. [`fmi2`] (the FMI 2.0 entry points).
 //! 11. `main.rs` and `src/bin`.
 #![deny(unsafe_code)]
 
