@@ -130,6 +130,24 @@ impl OneSidedLaw for BumpStopLaw {
             (0.0, 0.0, true)
         }
     }
+    fn n_indicators(&self) -> usize {
+        match self.side {
+            Side::Both => 4,
+            _ => 2,
+        }
+    }
+    /// Per stop: the clearance left (`e + gap` in compression, `gap - e` in extension) and the
+    /// stop's spring-damper tension with the sign it acts with.
+    fn indicators(&self, e: f64, ed: f64, out: &mut Vec<f64>) {
+        if self.side != Side::Extension {
+            out.push(e + self.gap);
+            out.push(-(self.k * (e + self.gap) + self.c * ed));
+        }
+        if self.side != Side::Compression {
+            out.push(self.gap - e);
+            out.push(self.k * (e - self.gap) + self.c * ed);
+        }
+    }
 }
 
 #[cfg(test)]

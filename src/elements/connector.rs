@@ -262,6 +262,11 @@ pub trait OneSidedLaw: Send + Sync + std::fmt::Debug {
     /// Description of that channel for the element `name`.
     fn flag_description(name: &str) -> String;
     fn state(&self, e: f64, ed: f64, edd: f64) -> (f64, f64, bool);
+    /// How many switching functions [`OneSidedLaw::indicators`] pushes.
+    fn n_indicators(&self) -> usize;
+    /// Switching functions at `(e, e')`: each changes sign where the law's tension jumps or
+    /// starts or stops acting (the gap closing, the tension of the spring-damper crossing 0).
+    fn indicators(&self, e: f64, ed: f64, out: &mut Vec<f64>);
 }
 
 /// A one-sided element: the elements differ only in their law, so they share this one impl.
@@ -310,6 +315,13 @@ impl<L: OneSidedLaw> Element for OneSided<L> {
         out.push((t, td));
         out.push((e, ed));
         out.push((if active { 1.0 } else { 0.0 }, 0.0));
+    }
+    fn n_event_indicators(&self) -> usize {
+        self.law.n_indicators()
+    }
+    fn event_indicators(&self, _ctx: &EvalCtx, y: &[f64], yd: &[f64], out: &mut Vec<f64>) {
+        let (e, ed) = self.conn.e.eval2(y, yd);
+        self.law.indicators(e, ed, out);
     }
 }
 

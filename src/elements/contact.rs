@@ -112,6 +112,15 @@ impl OneSidedLaw for ContactLaw {
             (0.0, 0.0, true)
         }
     }
+    fn n_indicators(&self) -> usize {
+        2
+    }
+    /// The gap `e0 - e` (touch-down and lift-off: the damper's force jumps there) and the
+    /// spring-damper's compression `-(k (e - e0) + c e')` (the force reaches 0 while touching).
+    fn indicators(&self, e: f64, ed: f64, out: &mut Vec<f64>) {
+        out.push(self.e0 - e);
+        out.push(-(self.k * (e - self.e0) + self.c * ed));
+    }
 }
 
 #[cfg(test)]

@@ -164,6 +164,15 @@ pub trait Element: Send + Sync + std::fmt::Debug {
     fn span(&self) -> Option<SpanInfo> {
         None
     }
+    /// How many event indicators [`Element::event_indicators`] pushes (fixed at build).
+    fn n_event_indicators(&self) -> usize {
+        0
+    }
+    /// Event indicators of a one-sided element at `(Y, Y')`: functions that change sign where
+    /// its law switches (a contact touching down or lifting off, a stop engaging), so that a
+    /// Model Exchange host locates the switch as a state event. Pushes
+    /// [`Element::n_event_indicators`] values.
+    fn event_indicators(&self, _ctx: &EvalCtx, _y: &[f64], _yd: &[f64], _out: &mut Vec<f64>) {}
 }
 
 /// Geometry of a modal span: what a guideway line needs to place contact points on it.

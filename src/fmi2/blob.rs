@@ -16,7 +16,7 @@ use sha2::{Digest, Sha256};
 /// First bytes of every blob.
 pub const MAGIC: &[u8; 8] = b"GWFMUST\0";
 /// Bump when the payload's layout changes.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 const DIGEST_LEN: usize = 32;
 
 /// Why a blob is refused.

@@ -1,4 +1,4 @@
-//! The FMI 2.0 Co-Simulation C ABI: every function a CS FMU exports, unprefixed.
+//! The FMI 2.0 C ABI: every function a CS and ME FMU exports, unprefixed.
 //!
 //! Each `#[no_mangle]` function forwards to a generic one (`ffi::<M>`) so that the unit tests run
 //! the very same code with a mock model. Every call does, in order: catch unwinding (no panic
@@ -14,7 +14,7 @@
 #![allow(clippy::missing_safety_doc)]
 
 use super::instance::{Instance, Saved};
-use super::machine::Function;
+use super::machine::{Function, Interface};
 use super::{uri, FmiError, FmuModel, Status};
 use crate::sim::Simulation;
 use fmi_sys::fmi2::*;
@@ -380,9 +380,12 @@ pub(crate) mod ffi {
                 }
                 std::ptr::null_mut()
             };
-            if fmu_type != fmi2Type_fmi2CoSimulation {
-                return fail(format!("fmuType {fmu_type} requested; this FMU supports Co-Simulation (1) only"));
-            }
+            #[allow(non_upper_case_globals)]
+            let interface = match fmu_type {
+                fmi2Type_fmi2CoSimulation => Interface::CoSimulation,
+                fmi2Type_fmi2ModelExchange => Interface::ModelExchange,
+                _ => return fail(format!("fmuType {fmu_type} requested; this FMU supports Model Exchange (0) and Co-Simulation (1)")),
+            };
             // SAFETY: as for the instance name.
             let Some(location) = (unsafe { c_string(resource_location) }) else {
                 return fail("fmuResourceLocation is NULL".into());
@@ -402,7 +405,7 @@ pub(crate) mod ffi {
                     "GUID {token:?} does not match the packed model's GUID {model_guid:?} (modelDescription.xml and resources/ are from different exports, or resources/model.json or a data file it names was changed)"
                 ));
             }
-            let inst = Instance::new(&name, model_guid, model, logging_on != 0);
+            let inst = Instance::new(&name, model_guid, model, interface, logging_on != 0);
             let log = Logger { logger, env: Env(env), c_name };
             let live = Mutex::new(Live {
                 inst,
@@ -464,6 +467,8 @@ pub(crate) mod ffi {
                     Function::CancelStep => Err(FmiError::error(
                         "no asynchronous step to cancel (canRunAsynchronuously is false)",
                     )),
+                    Function::EnterEventMode => inst.enter_event_mode(),
+                    Function::EnterContinuousTimeMode => inst.enter_continuous_time_mode(),
                     _ => Err(FmiError::error("internal error: not a simple function")),
                 }
                 .map(|()| Status::Ok)
@@ -739,6 +744,95 @@ pub(crate) mod ffi {
         unsafe {
             call::<M>(c, Function::GetDirectionalDerivative, |_| {
                 Err(FmiError::error("directional derivatives are not provided (providesDirectionalDerivative is false)"))
+            })
+        }
+    }
+
+    /// fmi2SetTime.
+    pub unsafe fn set_time<M: FmuModel>(c: fmi2Component, t: f64) -> fmi2Status {
+        // SAFETY: per `call`'s contract.
+        unsafe {
+            call::<M>(c, Function::SetTime, |inst| {
+                inst.set_time(t).map(|()| Status::Ok)
+            })
+        }
+    }
+
+    /// fmi2SetContinuousStates.
+    pub unsafe fn set_states<M: FmuModel>(c: fmi2Component, x: *const f64, n: usize) -> fmi2Status {
+        // SAFETY: per `call`'s contract; `x` holds `n` elements.
+        unsafe {
+            call::<M>(c, Function::SetContinuousStates, |inst| {
+                inst.set_continuous_states(slice(x, n, "x")?)
+                    .map(|()| Status::Ok)
+            })
+        }
+    }
+
+    /// The ME functions that fill one array of reals: states, derivatives, event indicators,
+    /// nominals.
+    pub unsafe fn fill<M: FmuModel>(
+        c: fmi2Component,
+        f: Function,
+        out: *mut f64,
+        n: usize,
+    ) -> fmi2Status {
+        // SAFETY: per `call`'s contract; `out` holds `n` writable elements.
+        unsafe {
+            call::<M>(c, f, |inst| {
+                let out = slice_mut(out, n, "array")?;
+                match f {
+                    Function::GetContinuousStates => inst.get_continuous_states(out),
+                    Function::GetDerivatives => inst.get_derivatives(out),
+                    Function::GetEventIndicators => inst.get_event_indicators(out),
+                    Function::GetNominalsOfContinuousStates => inst.get_nominals(out),
+                    _ => Err(FmiError::error("internal error: not an array function")),
+                }
+                .map(|()| Status::Ok)
+            })
+        }
+    }
+
+    /// fmi2NewDiscreteStates.
+    pub unsafe fn new_discrete_states<M: FmuModel>(
+        c: fmi2Component,
+        info: *mut fmi2EventInfo,
+    ) -> fmi2Status {
+        // SAFETY: per `call`'s contract; `info` is NULL or points to the master's struct.
+        unsafe {
+            call::<M>(c, Function::NewDiscreteStates, |inst| {
+                let out = info
+                    .as_mut()
+                    .ok_or_else(|| FmiError::error("fmi2EventInfo argument is NULL"))?;
+                let e = inst.new_discrete_states()?;
+                *out = fmi2EventInfo {
+                    nextEventTimeDefined: e.next_event_time.is_some() as fmi2Boolean,
+                    nextEventTime: e.next_event_time.unwrap_or(0.0),
+                    ..Default::default()
+                };
+                Ok(Status::Ok)
+            })
+        }
+    }
+
+    /// fmi2CompletedIntegratorStep.
+    pub unsafe fn completed_integrator_step<M: FmuModel>(
+        c: fmi2Component,
+        enter_event_mode: *mut fmi2Boolean,
+        terminate: *mut fmi2Boolean,
+    ) -> fmi2Status {
+        // SAFETY: per `call`'s contract; both pointers NULL or writable.
+        unsafe {
+            call::<M>(c, Function::CompletedIntegratorStep, |inst| {
+                let (Some(e), Some(t)) = (enter_event_mode.as_mut(), terminate.as_mut()) else {
+                    return Err(FmiError::error(
+                        "enterEventMode or terminateSimulation is NULL",
+                    ));
+                };
+                inst.completed_integrator_step()?;
+                *e = fmi2False as fmi2Boolean;
+                *t = fmi2False as fmi2Boolean;
+                Ok(Status::Ok)
             })
         }
     }
@@ -1121,6 +1215,96 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
             value.as_mut().and(None)
         })
     }
+}
+
+// Model Exchange (FMI 2.0 section 3.2).
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    // SAFETY: the master upholds the FMI calling contract that `ffi::call` documents.
+    unsafe { ffi::set_time::<M>(c, time) }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetContinuousStates(
+    c: fmi2Component,
+    x: *const fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    // SAFETY: the master upholds the FMI calling contract that `ffi::call` documents.
+    unsafe { ffi::set_states::<M>(c, x, nx) }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the master upholds the FMI calling contract that `ffi::call` documents.
+    unsafe { ffi::simple::<M>(c, Function::EnterEventMode) }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(
+    c: fmi2Component,
+    fmi2eventInfo: *mut fmi2EventInfo,
+) -> fmi2Status {
+    // SAFETY: the master upholds the FMI calling contract that `ffi::call` documents.
+    unsafe { ffi::new_discrete_states::<M>(c, fmi2eventInfo) }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the master upholds the FMI calling contract that `ffi::call` documents.
+    unsafe { ffi::simple::<M>(c, Function::EnterContinuousTimeMode) }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    enterEventMode: *mut fmi2Boolean,
+    terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: the master upholds the FMI calling contract that `ffi::call` documents.
+    unsafe { ffi::completed_integrator_step::<M>(c, enterEventMode, terminateSimulation) }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDerivatives(
+    c: fmi2Component,
+    derivatives: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    // SAFETY: the master upholds the FMI calling contract that `ffi::call` documents.
+    unsafe { ffi::fill::<M>(c, Function::GetDerivatives, derivatives, nx) }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: fmi2Component,
+    eventIndicators: *mut fmi2Real,
+    ni: usize,
+) -> fmi2Status {
+    // SAFETY: the master upholds the FMI calling contract that `ffi::call` documents.
+    unsafe { ffi::fill::<M>(c, Function::GetEventIndicators, eventIndicators, ni) }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetContinuousStates(
+    c: fmi2Component,
+    x: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    // SAFETY: the master upholds the FMI calling contract that `ffi::call` documents.
+    unsafe { ffi::fill::<M>(c, Function::GetContinuousStates, x, nx) }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    x_nominal: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    // SAFETY: the master upholds the FMI calling contract that `ffi::call` documents.
+    unsafe { ffi::fill::<M>(c, Function::GetNominalsOfContinuousStates, x_nominal, nx) }
 }
 
 #[cfg(test)]

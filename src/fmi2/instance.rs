@@ -5,7 +5,7 @@
 //! ([`Instance::fail`]). Nothing here is global: each instance owns its model.
 
 use super::blob::{self, BlobError};
-use super::machine::{self, Function, State};
+use super::machine::{self, Function, Interface, State};
 use super::{FmiError, FmuModel, LogCategory, Status};
 use crate::interface::Causality;
 use serde::{Deserialize, Serialize};
@@ -20,6 +20,8 @@ enum Preset {
 /// A saved FMU state (fmi2GetFMUstate): the model's state plus the instance's own.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Saved<S> {
+    interface: Interface,
+    last_event: f64,
     machine: State,
     start_time: f64,
     stop_time: Option<f64>,
@@ -35,6 +37,13 @@ pub struct Instance<M: FmuModel> {
     name: String,
     guid: String,
     model: M,
+    /// Co-Simulation or Model Exchange (fmuType at fmi2Instantiate).
+    interface: Interface,
+    /// ME: the model's DOFs whose (q, v) are the continuous states, and its event indicators.
+    n_dofs: usize,
+    n_indicators: usize,
+    /// ME: the time of the last event mode (an event there is handled; the next one is pending).
+    last_event: f64,
     machine: State,
     start_time: f64,
     stop_time: Option<f64>,
@@ -63,12 +72,16 @@ pub fn time_tolerance(t: f64, h: f64) -> f64 {
 
 impl<M: FmuModel> Instance<M> {
     /// A new instance in the Instantiated state; `guid` is the model's (already checked).
-    pub fn new(name: &str, guid: String, model: M, logging_on: bool) -> Self {
+    pub fn new(name: &str, guid: String, model: M, interface: Interface, logging_on: bool) -> Self {
         let start_time = model.experiment().start_time;
         Instance {
             name: name.to_string(),
             guid,
+            n_dofs: model.me_dofs().len(),
+            n_indicators: model.me_n_event_indicators(),
             model,
+            interface,
+            last_event: start_time,
             machine: State::Instantiated,
             start_time,
             stop_time: None,
@@ -101,7 +114,13 @@ impl<M: FmuModel> Instance<M> {
 
     /// The state-machine test every export runs first.
     pub fn check(&self, f: Function) -> Result<(), FmiError> {
+        machine::check_interface(f, self.interface)?;
         machine::check(f, self.machine)
+    }
+
+    /// The interface this instance was instantiated for.
+    pub fn interface(&self) -> Interface {
+        self.interface
     }
 
     /// After a failed call: Error and Fatal move the instance to those states (FMI 2.0 section
@@ -222,7 +241,15 @@ impl<M: FmuModel> Instance<M> {
     /// fmi2ExitInitializationMode: initialize the model at the start time.
     pub fn exit_initialization_mode(&mut self) -> Result<(), FmiError> {
         self.ensure_initialized()?;
-        self.machine = State::StepComplete;
+        self.machine = match self.interface {
+            Interface::CoSimulation => State::StepComplete,
+            Interface::ModelExchange => {
+                self.model.me_enter();
+                self.last_event = self.model.time();
+                // FMI 2.0 section 3.2.3: initialization ends in event mode.
+                State::EventMode
+            }
+        };
         let t = self.start_time;
         self.event(|| format!("initialized at t = {t}"));
         Ok(())
@@ -244,6 +271,7 @@ impl<M: FmuModel> Instance<M> {
         self.initialized = false;
         self.init_dirty = false;
         self.presets.clear();
+        self.last_event = exp.start_time;
         self.machine = State::Instantiated;
         self.event(|| "reset".into());
         Ok(())
@@ -256,17 +284,31 @@ impl<M: FmuModel> Instance<M> {
             .ok_or_else(|| FmiError::error(format!("unknown value reference {vr}")))
     }
 
-    /// fmi2GetReal.
+    /// The index of state variable `vr` (after the model's own variables), if it is one.
+    fn state_var(&self, vr: u32) -> Option<usize> {
+        let k = (vr as usize).checked_sub(self.model.variables().len())?;
+        (k < 3 * self.n_dofs).then_some(k)
+    }
+
+    /// fmi2GetReal: the model's variables, then the state variables (position, velocity and
+    /// acceleration of each DOF whose (q, v) are the ME continuous states).
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), FmiError> {
         for &vr in vrs {
-            self.var(vr)?;
+            if self.state_var(vr).is_none() {
+                self.var(vr)?;
+            }
         }
         if self.machine == State::InitializationMode {
             // Outputs are only defined once the initial conditions are computed.
             self.ensure_initialized()?;
         }
+        self.me_limits();
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            *out = self.model.get_real(vr as usize).map_err(engine_error)?;
+            *out = match self.state_var(vr) {
+                Some(k) => self.model.me_state_value(k),
+                None => self.model.get_real(vr as usize),
+            }
+            .map_err(engine_error)?;
         }
         Ok(())
     }
@@ -275,7 +317,19 @@ impl<M: FmuModel> Instance<M> {
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmiError> {
         // Check all first, so that a refused call changes nothing.
         for (&vr, &v) in vrs.iter().zip(values) {
+            if self.state_var(vr).is_some() {
+                return Err(FmiError::error(format!(
+                    "vr {vr} is a state variable (local): set the states with fmi2SetContinuousStates"
+                )));
+            }
             let var = self.var(vr)?;
+            if self.machine == State::ContinuousTimeMode && var.causality != Causality::Input {
+                // FMI 2.0 section 3.2.3, footnote 4: only continuous-time inputs there.
+                return Err(FmiError::error(format!(
+                    "{} (vr {vr}) is not an input: in continuous-time mode only inputs may be set (set parameters in event mode)",
+                    var.name
+                )));
+            }
             // Past initialization (the machine lets fmi2SetReal through in StepComplete only).
             let initialized = !matches!(
                 self.machine,
@@ -453,6 +507,8 @@ impl<M: FmuModel> Instance<M> {
     /// fmi2GetFMUstate.
     pub fn get_state(&self) -> Saved<M::State> {
         Saved {
+            interface: self.interface,
+            last_event: self.last_event,
             machine: self.machine,
             start_time: self.start_time,
             stop_time: self.stop_time,
@@ -467,7 +523,14 @@ impl<M: FmuModel> Instance<M> {
     /// fmi2SetFMUstate: everything, including the call-sequence state when it was saved
     /// (so an instance in the Error state can be recovered, FMI 2.0 section 2.1.3).
     pub fn set_state(&mut self, s: &Saved<M::State>) -> Result<(), FmiError> {
+        if s.interface != self.interface {
+            return Err(FmiError::error(format!(
+                "the FMU state was saved by a {:?} instance, this one is {:?}",
+                s.interface, self.interface
+            )));
+        }
         self.model.load_state(&s.model).map_err(engine_error)?;
+        self.last_event = s.last_event;
         self.machine = s.machine;
         self.start_time = s.start_time;
         self.stop_time = s.stop_time;
@@ -490,6 +553,139 @@ impl<M: FmuModel> Instance<M> {
     pub fn deserialize_state(&self, bytes: &[u8]) -> Result<Saved<M::State>, FmiError> {
         let payload = blob::decode(&self.guid, bytes).map_err(blob_error)?;
         blob::from_payload(payload).map_err(blob_error)
+    }
+}
+
+/// What fmi2NewDiscreteStates reports (the rest of fmi2EventInfo is always false: no
+/// discrete states, the continuous states never jump, the simulation never asks to end).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventInfo {
+    pub next_event_time: Option<f64>,
+}
+
+/// Model Exchange (FMI 2.0 section 3.2).
+impl<M: FmuModel> Instance<M> {
+    /// Number of continuous states.
+    pub fn n_states(&self) -> usize {
+        2 * self.n_dofs
+    }
+    /// Number of event indicators.
+    pub fn n_event_indicators(&self) -> usize {
+        self.n_indicators
+    }
+
+    /// Left or right limits for the evaluations to come: in continuous-time mode at the
+    /// pending time event the host's step ends there (the left limits, as guideway's own time
+    /// loop takes them); everywhere else, and in event mode, the right limits.
+    fn me_limits(&mut self) {
+        if self.interface != Interface::ModelExchange {
+            return;
+        }
+        let t = self.model.time();
+        let pending = self.model.me_next_event(self.last_event);
+        let at_event = pending.filter(|&te| {
+            self.machine == State::ContinuousTimeMode && t >= te - time_tolerance(te, 0.0)
+        });
+        self.model.me_approach(at_event);
+    }
+
+    fn check_len(&self, what: &str, got: usize, want: usize) -> Result<(), FmiError> {
+        if got == want {
+            Ok(())
+        } else {
+            Err(FmiError::error(format!(
+                "{what}: {got} elements given, the model has {want}"
+            )))
+        }
+    }
+
+    /// fmi2SetTime.
+    pub fn set_time(&mut self, t: f64) -> Result<(), FmiError> {
+        if !t.is_finite() {
+            return Err(FmiError::error(format!("time {t} is not finite")));
+        }
+        self.model.me_set_time(t);
+        self.last_successful_time = t;
+        Ok(())
+    }
+
+    /// fmi2SetContinuousStates.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), FmiError> {
+        self.check_len("nx", x.len(), self.n_states())?;
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(FmiError::error(format!(
+                "state x[{i}] = {} is not finite",
+                x[i]
+            )));
+        }
+        self.model.me_set_states(x);
+        Ok(())
+    }
+
+    /// fmi2GetContinuousStates.
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Result<(), FmiError> {
+        self.check_len("nx", x.len(), self.n_states())?;
+        if self.machine == State::InitializationMode {
+            self.ensure_initialized()?;
+        }
+        self.model.me_states(x);
+        Ok(())
+    }
+
+    /// fmi2GetDerivatives.
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<(), FmiError> {
+        self.check_len("nx", dx.len(), self.n_states())?;
+        self.me_limits();
+        self.model.me_derivatives(dx).map_err(engine_error)
+    }
+
+    /// fmi2GetEventIndicators.
+    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<(), FmiError> {
+        self.check_len("ni", z.len(), self.n_indicators)?;
+        if self.machine == State::InitializationMode {
+            self.ensure_initialized()?;
+        }
+        self.me_limits();
+        self.model.me_event_indicators(z).map_err(engine_error)
+    }
+
+    /// fmi2GetNominalsOfContinuousStates: 1 (the states are in the model's units, and a
+    /// host's absolute tolerance applies to them as they are).
+    pub fn get_nominals(&mut self, x: &mut [f64]) -> Result<(), FmiError> {
+        self.check_len("nx", x.len(), self.n_states())?;
+        x.fill(1.0);
+        Ok(())
+    }
+
+    /// fmi2EnterEventMode.
+    pub fn enter_event_mode(&mut self) -> Result<(), FmiError> {
+        self.machine = State::EventMode;
+        self.last_event = self.model.time();
+        let t = self.last_event;
+        self.event(|| format!("event mode at t = {t}"));
+        Ok(())
+    }
+
+    /// fmi2NewDiscreteStates: nothing is discrete; the next time event is the first known event
+    /// time after now (at this one the right limits are taken from here on).
+    pub fn new_discrete_states(&mut self) -> Result<EventInfo, FmiError> {
+        self.last_event = self.model.time();
+        Ok(EventInfo {
+            next_event_time: self.model.me_next_event(self.last_event),
+        })
+    }
+
+    /// fmi2EnterContinuousTimeMode.
+    pub fn enter_continuous_time_mode(&mut self) -> Result<(), FmiError> {
+        self.machine = State::ContinuousTimeMode;
+        Ok(())
+    }
+
+    /// fmi2CompletedIntegratorStep: the model asks for no event (its switches are event
+    /// indicators and its events known times) and keeps no step history.
+    pub fn completed_integrator_step(&mut self) -> Result<(), FmiError> {
+        self.last_successful_time = self.model.time();
+        Ok(())
     }
 }
 

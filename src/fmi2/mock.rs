@@ -272,4 +272,44 @@ impl FmuModel for Mock {
         self.s = s.clone();
         Ok(())
     }
+    // ME: x'' = u - c x' - k x; one event indicator, x itself; a time event at t = 1 (no
+    // discontinuity: it only exercises the event iteration).
+    fn me_dofs(&self) -> Vec<(String, Quantity)> {
+        vec![("body.x".into(), Quantity::Length)]
+    }
+    fn me_n_event_indicators(&self) -> usize {
+        1
+    }
+    fn me_enter(&mut self) {}
+    fn me_set_time(&mut self, t: f64) {
+        self.s.t = t;
+    }
+    fn me_set_states(&mut self, x: &[f64]) {
+        self.s.x = x[0];
+        self.s.v = x[1];
+    }
+    fn me_states(&self, x: &mut [f64]) {
+        x[0] = self.s.x;
+        x[1] = self.s.v;
+    }
+    fn me_derivatives(&mut self, dx: &mut [f64]) -> crate::Result<()> {
+        dx[0] = self.s.v;
+        dx[1] = self.accel(self.s.t, self.s.x, self.s.v);
+        Ok(())
+    }
+    fn me_event_indicators(&mut self, z: &mut [f64]) -> crate::Result<()> {
+        z[0] = self.s.x;
+        Ok(())
+    }
+    fn me_state_value(&mut self, k: usize) -> crate::Result<f64> {
+        Ok(match k {
+            0 => self.s.x,
+            1 => self.s.v,
+            _ => self.accel(self.s.t, self.s.x, self.s.v),
+        })
+    }
+    fn me_next_event(&self, t: f64) -> Option<f64> {
+        (t < 1.0 - 1e-12).then_some(1.0)
+    }
+    fn me_approach(&mut self, _event: Option<f64>) {}
 }

@@ -1,4 +1,4 @@
-//! FMI 2.0 Co-Simulation runtime: the C ABI every exported FMU carries.
+//! FMI 2.0 Co-Simulation and Model Exchange runtime: the C ABI every exported FMU carries.
 //!
 //! The layer is generic over [`FmuModel`], a narrow view of a simulation (variables by value
 //! reference, `initialize`, `advance_to`, save and restore). [`crate::Simulation`] implements it
@@ -49,6 +49,28 @@ pub trait FmuModel: Sized + Send + 'static {
     fn reset(&mut self) -> crate::Result<()>;
     fn save_state(&self) -> Self::State;
     fn load_state(&mut self, s: &Self::State) -> crate::Result<()>;
+
+    // Model Exchange (FMI 2.0 chapter 3). The continuous states are `(q_j, v_j)` of each DOF
+    // of [`FmuModel::me_dofs`], interleaved; state variable `3 j + m` (after the model's own
+    // variables) is DOF j's position (m = 0), velocity (1) or acceleration (2).
+
+    /// The DOFs whose positions and velocities are the continuous states: name and quantity.
+    fn me_dofs(&self) -> Vec<(String, crate::units::Quantity)>;
+    /// Number of event indicators.
+    fn me_n_event_indicators(&self) -> usize;
+    /// After initialization: the host integrates from here on.
+    fn me_enter(&mut self);
+    fn me_set_time(&mut self, t: f64);
+    fn me_set_states(&mut self, x: &[f64]);
+    fn me_states(&self, x: &mut [f64]);
+    fn me_derivatives(&mut self, dx: &mut [f64]) -> crate::Result<()>;
+    fn me_event_indicators(&mut self, z: &mut [f64]) -> crate::Result<()>;
+    /// State variable `k` (see above).
+    fn me_state_value(&mut self, k: usize) -> crate::Result<f64>;
+    /// The first time event after `t`.
+    fn me_next_event(&self, t: f64) -> Option<f64>;
+    /// Left limits at the event `Some(t_e)`, right limits with `None`.
+    fn me_approach(&mut self, event: Option<f64>);
 }
 
 /// Status of an FMI call as the safe layer sees it (maps 1:1 onto `fmi2Status`).

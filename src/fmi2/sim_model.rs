@@ -55,4 +55,37 @@ impl FmuModel for Simulation {
     fn load_state(&mut self, s: &SimState) -> crate::Result<()> {
         Simulation::load_state(self, s)
     }
+    fn me_dofs(&self) -> Vec<(String, crate::units::Quantity)> {
+        Simulation::me_dofs(self)
+    }
+    fn me_n_event_indicators(&self) -> usize {
+        Simulation::me_n_event_indicators(self)
+    }
+    fn me_enter(&mut self) {
+        Simulation::me_enter(self)
+    }
+    fn me_set_time(&mut self, t: f64) {
+        Simulation::me_set_time(self, t)
+    }
+    fn me_set_states(&mut self, x: &[f64]) {
+        Simulation::me_set_states(self, x)
+    }
+    fn me_states(&self, x: &mut [f64]) {
+        Simulation::me_states(self, x)
+    }
+    fn me_derivatives(&mut self, dx: &mut [f64]) -> crate::Result<()> {
+        Simulation::me_derivatives(self, dx)
+    }
+    fn me_event_indicators(&mut self, z: &mut [f64]) -> crate::Result<()> {
+        Simulation::me_event_indicators(self, z)
+    }
+    fn me_state_value(&mut self, k: usize) -> crate::Result<f64> {
+        Simulation::me_state_value(self, k)
+    }
+    fn me_next_event(&self, t: f64) -> Option<f64> {
+        Simulation::me_next_event(self, t)
+    }
+    fn me_approach(&mut self, event: Option<f64>) {
+        Simulation::me_approach(self, event)
+    }
 }

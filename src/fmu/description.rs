@@ -15,6 +15,12 @@ pub struct ModelDescription {
     pub generation_tool: String,
     pub naming: NamingConvention,
     pub co_simulation: CoSimulation,
+    /// The `<ModelExchange>` element (same model identifier), when the states are given
+    /// ([`ModelDescription::with_model_exchange`]).
+    pub model_exchange: bool,
+    pub event_indicators: usize,
+    /// `<Derivatives>`: one Unknown per continuous state, in the states' order.
+    pub derivatives: Vec<Unknown>,
     pub units: Vec<UnitDef>,
     pub types: Vec<SimpleType>,
     pub log_categories: Vec<(&'static str, &'static str)>,
@@ -58,6 +64,8 @@ pub struct ScalarVariable {
     pub declared_type: String,
     pub unit: &'static str,
     pub start: Option<f64>,
+    /// `derivative`: 1-based index of the state this variable is the derivative of.
+    pub derivative: Option<usize>,
 }
 
 /// An `<Unknown>` of the ModelStructure. `dependencies: None` means "depends on all knowns".
@@ -75,6 +83,19 @@ fn type_name(q: Quantity) -> String {
 /// Is `name` a legal name under variableNamingConvention="structured" (FMI 2.0 section 2.2.9)?
 /// The subset checked here: dotted identifiers, each optionally with `[n,m]` indices.
 pub fn is_structured_name(name: &str) -> bool {
+    // `der(name)` and `der(name,n)`: a state derivative.
+    if let Some(inner) = name.strip_prefix("der(").and_then(|r| r.strip_suffix(')')) {
+        let (base, order) = match inner.rsplit_once(',') {
+            Some((b, n)) => (b, Some(n)),
+            None => (inner, None),
+        };
+        return order.is_none_or(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+            && is_plain_structured_name(base);
+    }
+    is_plain_structured_name(name)
+}
+
+fn is_plain_structured_name(name: &str) -> bool {
     !name.is_empty()
         && name.split('.').all(|part| {
             let (ident, idx) = match part.find('[') {
@@ -142,7 +163,7 @@ impl ModelDescription {
             let (initial, start) = match v.causality {
                 Causality::Parameter => (Some("exact"), Some(v.start)),
                 Causality::Input => (None, Some(v.start)),
-                Causality::Output => (Some("calculated"), None),
+                Causality::Output | Causality::Local => (Some("calculated"), None),
             };
             if let Some(s) = start {
                 if !s.is_finite() {
@@ -154,7 +175,7 @@ impl ModelDescription {
             }
             let variability = match v.causality {
                 // Inputs and outputs are continuous-time in CS (no events are exposed).
-                Causality::Input | Causality::Output => Variability::Continuous,
+                Causality::Input | Causality::Output | Causality::Local => Variability::Continuous,
                 Causality::Parameter => v.variability,
             };
             variables.push(ScalarVariable {
@@ -167,6 +188,7 @@ impl ModelDescription {
                 declared_type: tn,
                 unit: u.name,
                 start,
+                derivative: None,
             });
         }
         units.sort_by(|a, b| a.name.cmp(b.name));
@@ -218,6 +240,9 @@ impl ModelDescription {
             co_simulation: CoSimulation {
                 model_identifier: model_identifier.to_string(),
             },
+            model_exchange: false,
+            event_indicators: 0,
+            derivatives: Vec::new(),
             units,
             types,
             log_categories,
@@ -226,6 +251,81 @@ impl ModelDescription {
             outputs,
             initial_unknowns,
         })
+    }
+
+    /// Add the `<ModelExchange>` interface: per DOF of `dofs` (name, quantity) three local
+    /// variables after the model's own, `state.NAME` (a continuous state), `der(state.NAME)`
+    /// (its derivative, itself a state) and `der(state.NAME,2)`, in that value-reference order
+    /// (the runtime's, [`crate::fmi2::FmuModel`]); the states in `<Derivatives>` order
+    /// `q0, v0, q1, v1, ...`, and `event_indicators` event indicators.
+    pub fn with_model_exchange(
+        mut self,
+        units: UnitSystem,
+        dofs: &[(String, Quantity)],
+        event_indicators: usize,
+    ) -> ModelDescription {
+        let words = ["position", "velocity", "acceleration"];
+        for (name, q) in dofs {
+            let mut quantity = *q;
+            let base = self.variables.len();
+            for (m, word) in words.iter().enumerate() {
+                let u = unit_of(units, quantity);
+                if !self.units.iter().any(|x| x.name == u.name) {
+                    self.units.push(u.clone());
+                }
+                let tn = type_name(quantity);
+                if !self.types.iter().any(|t| t.name == tn) {
+                    self.types.push(SimpleType {
+                        name: tn.clone(),
+                        unit: u.name,
+                    });
+                }
+                let var_name = match m {
+                    0 => format!("state.{name}"),
+                    1 => format!("der(state.{name})"),
+                    _ => format!("der(state.{name},2)"),
+                };
+                self.variables.push(ScalarVariable {
+                    name: var_name,
+                    value_reference: (base + m) as u32,
+                    description: format!("{word} of {name} (Model Exchange state)"),
+                    causality: Causality::Local,
+                    variability: Variability::Continuous,
+                    initial: Some("calculated"),
+                    declared_type: tn,
+                    unit: u.name,
+                    start: None,
+                    // 1-based: the previous variable (position -> velocity -> acceleration).
+                    derivative: (m > 0).then_some(base + m),
+                });
+                quantity = crate::units::rate_of(quantity);
+            }
+            for m in 1..3 {
+                self.derivatives.push(Unknown {
+                    index: base + m + 1,
+                    dependencies: None,
+                });
+            }
+        }
+        self.units.sort_by(|a, b| a.name.cmp(b.name));
+        self.types.sort_by(|a, b| a.name.cmp(&b.name));
+        // InitialUnknowns (section 2.2.8) also hold the states and their derivatives with
+        // initial="calculated", ascending by index.
+        let mut iu = self.initial_unknowns.clone();
+        for (i, v) in self.variables.iter().enumerate() {
+            if v.causality == Causality::Local {
+                iu.push(Unknown {
+                    index: i + 1,
+                    dependencies: None,
+                });
+            }
+        }
+        iu.sort_by_key(|u| u.index);
+        iu.dedup_by_key(|u| u.index);
+        self.initial_unknowns = iu;
+        self.model_exchange = true;
+        self.event_indicators = event_indicators;
+        self
     }
 
     /// The XML tree, children in the order of fmi2ModelDescription.xsd.
@@ -260,12 +360,17 @@ impl ModelDescription {
             .attr("stepSize", num(e.step_size));
         let vars =
             Element::new("ModelVariables").children(self.variables.iter().map(variable_element));
-        let structure = Element::new("ModelStructure")
-            .child(Element::new("Outputs").children(self.outputs.iter().map(unknown_element)))
-            .child(
-                Element::new("InitialUnknowns")
-                    .children(self.initial_unknowns.iter().map(unknown_element)),
+        let mut structure = Element::new("ModelStructure")
+            .child(Element::new("Outputs").children(self.outputs.iter().map(unknown_element)));
+        if !self.derivatives.is_empty() {
+            structure = structure.child(
+                Element::new("Derivatives").children(self.derivatives.iter().map(unknown_element)),
             );
+        }
+        let structure = structure.child(
+            Element::new("InitialUnknowns")
+                .children(self.initial_unknowns.iter().map(unknown_element)),
+        );
         let mut root = Element::new("fmiModelDescription")
             .attr("fmiVersion", "2.0")
             .attr("modelName", &self.model_name)
@@ -279,8 +384,20 @@ impl ModelDescription {
                     NamingConvention::Structured => "structured",
                 },
             )
-            .attr("numberOfEventIndicators", 0)
-            .child(cs);
+            .attr("numberOfEventIndicators", self.event_indicators);
+        if self.model_exchange {
+            // The same library serves both interfaces. Directional derivatives are not
+            // provided: the right-hand side is not linear in general, and finite differences
+            // of it are not what the standard means by the capability.
+            root = root.child(
+                Element::new("ModelExchange")
+                    .attr("modelIdentifier", &self.co_simulation.model_identifier)
+                    .attr("canNotUseMemoryManagementFunctions", "true")
+                    .attr("canGetAndSetFMUstate", "true")
+                    .attr("canSerializeFMUstate", "true"),
+            );
+        }
+        root = root.child(cs);
         if !self.units.is_empty() {
             root = root.child(units);
         }
@@ -325,6 +442,7 @@ fn causality_name(c: Causality) -> &'static str {
         Causality::Parameter => "parameter",
         Causality::Input => "input",
         Causality::Output => "output",
+        Causality::Local => "local",
     }
 }
 
@@ -340,7 +458,8 @@ fn variable_element(v: &ScalarVariable) -> Element {
     let real = Element::new("Real")
         .attr("declaredType", &v.declared_type)
         .attr("unit", v.unit)
-        .opt_attr("start", v.start.map(num));
+        .opt_attr("start", v.start.map(num))
+        .opt_attr("derivative", v.derivative);
     Element::new("ScalarVariable")
         .attr("name", &v.name)
         .attr("valueReference", v.value_reference)

@@ -97,7 +97,8 @@ pub fn model_description_xml(model_path: &Path, model_identifier: Option<&str>) 
         sim.variables(),
         sim.experiment(),
     )
-    .map_err(|e| e.in_model(model_path))?;
+    .map_err(|e| e.in_model(model_path))?
+    .with_model_exchange(sim.units(), &sim.me_dofs(), sim.me_n_event_indicators());
     Ok(md.to_xml())
 }
 
@@ -148,7 +149,8 @@ pub fn export_with_runtime(
         sim.variables(),
         sim.experiment(),
     )
-    .map_err(|e| e.in_model(model_path))?;
+    .map_err(|e| e.in_model(model_path))?
+    .with_model_exchange(sim.units(), &sim.me_dofs(), sim.me_n_event_indicators());
     let lib = std::fs::read(runtime).map_err(|e| {
         Error::io(
             runtime,

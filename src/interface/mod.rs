@@ -28,6 +28,9 @@ pub enum Causality {
     Parameter,
     Input,
     Output,
+    /// Model Exchange state variables (the DOFs' positions, velocities, accelerations): read
+    /// only, set through fmi2SetContinuousStates.
+    Local,
 }
 
 /// FMI variability of an exposed variable.
@@ -97,7 +100,7 @@ pub fn check_set(var: &Variable, value: f64, initialized: bool) -> Result<(), Re
         return Err(Refusal::NotFinite(value));
     }
     match (var.causality, var.variability) {
-        (Causality::Output, _) => Err(Refusal::Output),
+        (Causality::Output | Causality::Local, _) => Err(Refusal::Output),
         (Causality::Input, _) | (Causality::Parameter, Variability::Tunable) => Ok(()),
         (Causality::Parameter, _) if initialized => Err(Refusal::Fixed),
         (Causality::Parameter, _) => Ok(()),

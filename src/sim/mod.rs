@@ -11,6 +11,7 @@
 
 mod initial;
 mod load;
+mod me;
 mod patch;
 
 pub use initial::SavedState;

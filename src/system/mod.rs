@@ -959,6 +959,35 @@ impl System {
         Ok((y, yd, ydd))
     }
 
+    /// Number of event indicators of the elements ([`Element::n_event_indicators`]).
+    pub fn n_event_indicators(&self) -> usize {
+        self.st
+            .elements
+            .iter()
+            .map(|e| e.n_event_indicators())
+            .sum()
+    }
+
+    /// The elements' event indicators at the reduced state `(q, v)`, in element order
+    /// (Model Exchange state events: one-sided elements switching).
+    pub fn event_indicators(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        out: &mut Vec<f64>,
+    ) -> Result<(), IntegratorError> {
+        self.frame(t)?;
+        let (st, work) = (&self.st, &mut self.work);
+        work.expand(st, q, v);
+        let ctx = st.ctx(t);
+        out.clear();
+        for e in &st.elements {
+            e.event_indicators(&ctx, &work.y, &work.yd, out);
+        }
+        Ok(())
+    }
+
     /// Y, Y' and Y'' of full DOF `i` alone, from the reduced state and accelerations `a` (what
     /// [`System::full_state`] gives for every DOF, at the cost of one).
     pub fn dof_state(

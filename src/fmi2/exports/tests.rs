@@ -48,6 +48,16 @@ fn every_export_has_the_standard_signature() {
     let _: fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
     let _: fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
     let _: fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
+    let _: fmi2SetTimeTYPE = Some(fmi2SetTime);
+    let _: fmi2SetContinuousStatesTYPE = Some(fmi2SetContinuousStates);
+    let _: fmi2EnterEventModeTYPE = Some(fmi2EnterEventMode);
+    let _: fmi2NewDiscreteStatesTYPE = Some(fmi2NewDiscreteStates);
+    let _: fmi2EnterContinuousTimeModeTYPE = Some(fmi2EnterContinuousTimeMode);
+    let _: fmi2CompletedIntegratorStepTYPE = Some(fmi2CompletedIntegratorStep);
+    let _: fmi2GetDerivativesTYPE = Some(fmi2GetDerivatives);
+    let _: fmi2GetEventIndicatorsTYPE = Some(fmi2GetEventIndicators);
+    let _: fmi2GetContinuousStatesTYPE = Some(fmi2GetContinuousStates);
+    let _: fmi2GetNominalsOfContinuousStatesTYPE = Some(fmi2GetNominalsOfContinuousStates);
     // SAFETY: both return pointers to static NUL-terminated strings.
     let (p, v) = unsafe {
         (
@@ -622,14 +632,15 @@ fn instantiate_refuses_with_a_logged_reason() {
         "{e:?}"
     );
 
-    // Model Exchange is refused; a missing directory and a non-file URI too.
+    // An fmuType that is neither ME (0) nor CS (1) is refused; a missing directory and a
+    // non-file URI too.
     let log = Log::default();
     let cb = callbacks(&log);
     let (_d, res, g) = resources("{}");
     let guid = CString::new(g).unwrap();
     let name = CString::new("x").unwrap();
     for (ty, uri) in [
-        (fmi2Type_fmi2ModelExchange, uri::path_to_file_uri(&res)),
+        (7, uri::path_to_file_uri(&res)),
         (
             fmi2Type_fmi2CoSimulation,
             uri::path_to_file_uri(&res.join("nope")),
