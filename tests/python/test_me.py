@@ -1,0 +1,129 @@
+"""Model Exchange: fmpy integrates guideway's FMUs with CVode and agrees with the native run.
+
+Run from the repository root after `cargo build --release`:
+    python -m pytest tests/python/test_me.py
+The native run is the FMU's own Co-Simulation (bit-identical to `guideway simulate`,
+tests/fmi_import.rs). Where guideway's fixed-step integrator resolves a one-sided element's
+switch only to the step (problem 3's tires, the contact example), the reference is the same
+model converged natively (the step divided by 10) and ME's located state events must beat the
+default native run against it.
+"""
+
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fmpy import read_model_description, simulate_fmu
+from fmpy.validation import validate_fmu
+
+REPO = Path(__file__).resolve().parents[2]
+GUIDEWAY = Path(os.environ.get("GUIDEWAY_BIN", REPO / "target" / "release" / "guideway"))
+
+if not GUIDEWAY.is_file():
+    pytest.skip(f"{GUIDEWAY} missing: run `cargo build --release`", allow_module_level=True)
+
+RTOL = 1e-10  # CVode's relative tolerance: ME's own error is then far below the limits below
+
+# (example, limit on max |ME - native| / peak-to-peak of the native channel). Problems 1 and 2
+# are smooth between their time events (support crossings): CVode and the native
+# Runge-Kutta/ABM agree to the native's own error. Problem 3 and the contact example switch
+# one-sided elements: the native error there is the step's (see test_state_events_*).
+CASES = [
+    ("problem1_lateral_transient.json", 1e-6),
+    ("problem2_elevated_guideway.json", 1e-6),
+    ("problem3_flywheel_bump.json", 5e-4),
+    ("elements/contact.json", 5e-4),
+    ("elements/bump_stop.json", 1e-3),
+]
+
+
+def export(model: Path, out: Path) -> Path:
+    subprocess.run([str(GUIDEWAY), "export", str(model), "-o", str(out)], check=True,
+                   capture_output=True, text=True)
+    return out
+
+
+def outputs(fmu: Path):
+    md = read_model_description(str(fmu))
+    return md, [v.name for v in md.modelVariables if v.causality == "output"]
+
+
+def run_me(fmu: Path):
+    md, outs = outputs(fmu)
+    return simulate_fmu(str(fmu), fmi_type="ModelExchange", solver="CVode",
+                        relative_tolerance=RTOL, output=outs,
+                        output_interval=float(md.defaultExperiment.stepSize))
+
+
+def run_cs(fmu: Path):
+    _, outs = outputs(fmu)
+    return simulate_fmu(str(fmu), fmi_type="CoSimulation", output=outs)
+
+
+def worst(me, ref, names):
+    """max |ME - ref| / peak-to-peak(ref) over the channels, ME read at ref's times (ME's
+    result holds extra rows at events). A channel that is zero by symmetry (peak-to-peak
+    below 1e-12) is held absolutely."""
+    out = {}
+    for n in names:
+        x = np.interp(ref["time"], me["time"], me[n])
+        pp = np.ptp(ref[n])
+        err = np.max(np.abs(x - ref[n]))
+        out[n] = err / pp if pp > 1e-12 else err / 1e-12 * 1e-6
+    return out
+
+
+@pytest.mark.parametrize("example,limit", CASES)
+def test_me_agrees_with_the_native_run(example, limit, tmp_path):
+    fmu = export(REPO / "examples" / example, tmp_path / "m.fmu")
+    assert validate_fmu(str(fmu)) == []
+    md, outs = outputs(fmu)
+    assert md.modelExchange is not None and md.coSimulation is not None
+    assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier
+    assert len(md.derivatives) > 0
+    errs = worst(run_me(fmu), run_cs(fmu), outs)
+    print(example, {k: f"{v:.1e}" for k, v in errs.items()})
+    assert max(errs.values()) < limit, errs
+
+
+@pytest.mark.parametrize("example", ["elements/contact.json", "elements/bump_stop.json", "problem3_flywheel_bump.json"])
+def test_state_events_locate_lift_off_better_than_the_step(example, tmp_path):
+    src = REPO / "examples" / example
+    model = json.loads(src.read_text())
+    fmu = export(src, tmp_path / "m.fmu")
+    md, outs = outputs(fmu)
+    assert md.numberOfEventIndicators >= 2
+    # The same model converged natively: the step divided by 10 (data files stay beside it).
+    model["options"]["step"] /= 10
+    fine_json = src.parent / f".test_me_fine_{os.getpid()}.json"
+    try:
+        fine_json.write_text(json.dumps(model))
+        fine = export(fine_json, tmp_path / "fine.fmu")
+    finally:
+        fine_json.unlink(missing_ok=True)
+    ref = run_cs(fine)
+    me = worst(run_me(fmu), ref, outs)
+    native = worst(run_cs(fmu), ref, outs)
+    print(example, "ME", max(me.values()), "native", max(native.values()))
+    # The located switches make ME far closer to the converged run than the step-resolved one
+    # (the converged run's own switch error, a tenth of the native's, bounds what is seen).
+    assert max(me.values()) < 1e-4, me
+    assert max(me.values()) < max(native.values()) / 5
+
+
+def test_lift_off_is_a_state_event(tmp_path):
+    """The tire leaves the road (examples/elements/contact.json): fmpy stops at the switch and
+    records it as an event row (two rows at one time)."""
+    fmu = export(REPO / "examples" / "elements" / "contact.json", tmp_path / "c.fmu")
+    me = run_me(fmu)
+    t = me["time"]
+    events = t[1:][np.diff(t) == 0.0]
+    flips = t[1:][np.diff(me["tire.in_contact"]) != 0.0]
+    assert len(flips) >= 2, "the example lifts off and touches down"
+    # Every change of contact happens at an event row, not between output points.
+    for tf in flips:
+        assert np.min(np.abs(events - tf)) == 0.0, (tf, events)
