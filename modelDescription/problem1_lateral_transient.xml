@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="APLDYN problem 1: lateral transient of a rubber-tired vehicle with a wall follower (30 mph)" guid="{feb25cdd-80d4-e7db-d990-ced25d85089d}" description="APLDYN problem 1: lateral transient of a rubber-tired vehicle with a wall follower (30 mph)" generationTool="guideway 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="problem1_lateral_transient" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <CoSimulation modelIdentifier="problem1_lateral_transient" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -17,6 +18,12 @@
     <Unit name="rad">
       <BaseUnit rad="1"/>
     </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Acceleration">
@@ -24,6 +31,12 @@
     </SimpleType>
     <SimpleType name="Angle">
       <Real quantity="Angle" unit="rad"/>
+    </SimpleType>
+    <SimpleType name="AngularAcceleration">
+      <Real quantity="AngularAcceleration" unit="rad/s2"/>
+    </SimpleType>
+    <SimpleType name="AngularVelocity">
+      <Real quantity="AngularVelocity" unit="rad/s"/>
     </SimpleType>
     <SimpleType name="Dimensionless">
       <Real quantity="Dimensionless" unit="1"/>
@@ -63,6 +76,24 @@
     <ScalarVariable name="body.y.acc" valueReference="5" description="acceleration of body.y" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Acceleration" unit="in/s2"/>
     </ScalarVariable>
+    <ScalarVariable name="state.body.y" valueReference="6" description="position of body.y (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="in"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.body.y)" valueReference="7" description="velocity of body.y (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="in/s" derivative="7"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.body.y,2)" valueReference="8" description="acceleration of body.y (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="in/s2" derivative="8"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.body.rz" valueReference="9" description="position of body.rz (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.body.rz)" valueReference="10" description="velocity of body.rz (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="AngularVelocity" unit="rad/s" derivative="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.body.rz,2)" valueReference="11" description="acceleration of body.rz (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="AngularAcceleration" unit="rad/s2" derivative="11"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -71,11 +102,23 @@
       <Unknown index="5" dependencies="" dependenciesKind=""/>
       <Unknown index="6" dependencies="" dependenciesKind=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="3"/>
       <Unknown index="4"/>
       <Unknown index="5"/>
       <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

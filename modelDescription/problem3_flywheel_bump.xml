@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="APLDYN problem 3: flywheel-powered family car over a 3.5-in bump at 45 mph (5 kWh rotor, 30,000 rpm, vertical spin axis)" guid="{2166bbf3-6392-384a-7a8c-5ee4eea6de09}" description="APLDYN problem 3: flywheel-powered family car over a 3.5-in bump at 45 mph (5 kWh rotor, 30,000 rpm, vertical spin axis)" generationTool="guideway 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="APLDYN problem 3: flywheel-powered family car over a 3.5-in bump at 45 mph (5 kWh rotor, 30,000 rpm, vertical spin axis)" guid="{2166bbf3-6392-384a-7a8c-5ee4eea6de09}" description="APLDYN problem 3: flywheel-powered family car over a 3.5-in bump at 45 mph (5 kWh rotor, 30,000 rpm, vertical spin axis)" generationTool="guideway 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="8">
+  <ModelExchange modelIdentifier="problem3_flywheel_bump" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <CoSimulation modelIdentifier="problem3_flywheel_bump" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="in">
@@ -8,19 +9,37 @@
     <Unit name="in/s">
       <BaseUnit m="1" s="-1" factor="0.0254"/>
     </Unit>
+    <Unit name="in/s2">
+      <BaseUnit m="1" s="-2" factor="0.0254"/>
+    </Unit>
     <Unit name="lbf">
       <BaseUnit kg="1" m="1" s="-2" factor="4.4482216152605"/>
     </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
     </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
     <Unit name="rev/min">
       <BaseUnit s="-1" rad="1" factor="0.10471975511965977"/>
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
+    <SimpleType name="Acceleration">
+      <Real quantity="Acceleration" unit="in/s2"/>
+    </SimpleType>
     <SimpleType name="Angle">
       <Real quantity="Angle" unit="rad"/>
+    </SimpleType>
+    <SimpleType name="AngularAcceleration">
+      <Real quantity="AngularAcceleration" unit="rad/s2"/>
+    </SimpleType>
+    <SimpleType name="AngularVelocity">
+      <Real quantity="AngularVelocity" unit="rad/s"/>
     </SimpleType>
     <SimpleType name="Force">
       <Real quantity="Force" unit="lbf"/>
@@ -66,6 +85,69 @@
     <ScalarVariable name="front_left_tire.force" valueReference="6" description="tension in front_left_tire (negative in compression)" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Force" unit="lbf"/>
     </ScalarVariable>
+    <ScalarVariable name="state.body.z" valueReference="7" description="position of body.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="in"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.body.z)" valueReference="8" description="velocity of body.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="in/s" derivative="8"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.body.z,2)" valueReference="9" description="acceleration of body.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="in/s2" derivative="9"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.body.rx" valueReference="10" description="position of body.rx (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.body.rx)" valueReference="11" description="velocity of body.rx (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="AngularVelocity" unit="rad/s" derivative="11"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.body.rx,2)" valueReference="12" description="acceleration of body.rx (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="AngularAcceleration" unit="rad/s2" derivative="12"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.body.ry" valueReference="13" description="position of body.ry (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.body.ry)" valueReference="14" description="velocity of body.ry (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="AngularVelocity" unit="rad/s" derivative="14"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.body.ry,2)" valueReference="15" description="acceleration of body.ry (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="AngularAcceleration" unit="rad/s2" derivative="15"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.front_left_wheel.z" valueReference="16" description="position of front_left_wheel.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="in"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.front_left_wheel.z)" valueReference="17" description="velocity of front_left_wheel.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="in/s" derivative="17"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.front_left_wheel.z,2)" valueReference="18" description="acceleration of front_left_wheel.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="in/s2" derivative="18"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.front_right_wheel.z" valueReference="19" description="position of front_right_wheel.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="in"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.front_right_wheel.z)" valueReference="20" description="velocity of front_right_wheel.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="in/s" derivative="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.front_right_wheel.z,2)" valueReference="21" description="acceleration of front_right_wheel.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="in/s2" derivative="21"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.rear_left_wheel.z" valueReference="22" description="position of rear_left_wheel.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="in"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.rear_left_wheel.z)" valueReference="23" description="velocity of rear_left_wheel.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="in/s" derivative="23"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.rear_left_wheel.z,2)" valueReference="24" description="acceleration of rear_left_wheel.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="in/s2" derivative="24"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.rear_right_wheel.z" valueReference="25" description="position of rear_right_wheel.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="in"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.rear_right_wheel.z)" valueReference="26" description="velocity of rear_right_wheel.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="in/s" derivative="26"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.rear_right_wheel.z,2)" valueReference="27" description="acceleration of rear_right_wheel.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="in/s2" derivative="27"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -75,12 +157,49 @@
       <Unknown index="6" dependencies="" dependenciesKind=""/>
       <Unknown index="7" dependencies="" dependenciesKind=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="3"/>
       <Unknown index="4"/>
       <Unknown index="5"/>
       <Unknown index="6"/>
       <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

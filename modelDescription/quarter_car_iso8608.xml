@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="Quarter car on an ISO 8608 class C road at 20 m/s (random profile, seed 1)" guid="{a9be3f4e-c678-0e7a-0c00-a9b3a056983b}" description="Quarter car on an ISO 8608 class C road at 20 m/s (random profile, seed 1)" generationTool="guideway 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="quarter_car_iso8608" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <CoSimulation modelIdentifier="quarter_car_iso8608" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -82,6 +83,24 @@
     <ScalarVariable name="seat.vdv" valueReference="10" description="vibration dose value of Wk-weighted body.z.acc" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="VibrationDose" unit="m/s1.75"/>
     </ScalarVariable>
+    <ScalarVariable name="state.body.z" valueReference="11" description="position of body.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.body.z)" valueReference="12" description="velocity of body.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s" derivative="12"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.body.z,2)" valueReference="13" description="acceleration of body.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="m/s2" derivative="13"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.axle.z" valueReference="14" description="position of axle.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.axle.z)" valueReference="15" description="velocity of axle.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s" derivative="15"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.axle.z,2)" valueReference="16" description="acceleration of axle.z (Model Exchange state)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="m/s2" derivative="16"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -94,6 +113,12 @@
       <Unknown index="10" dependencies="" dependenciesKind=""/>
       <Unknown index="11" dependencies="" dependenciesKind=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="4"/>
       <Unknown index="5"/>
@@ -103,6 +128,12 @@
       <Unknown index="9"/>
       <Unknown index="10"/>
       <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
