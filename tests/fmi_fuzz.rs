@@ -182,7 +182,7 @@ impl Fmu {
         let api = Api::load(&lib);
         let uri = format!("file://{}", dir.path().join("resources").display());
         let sim = Simulation::from_file(model).unwrap();
-        let vars: Vec<Var> = sim
+        let mut vars: Vec<Var> = sim
             .variables()
             .iter()
             .map(|v| Var {
@@ -191,6 +191,15 @@ impl Fmu {
                 start: v.start,
             })
             .collect();
+        // The Model Exchange state variables follow: position, velocity and acceleration of
+        // each independent DOF, readable, never settable.
+        for _ in 0..3 * sim.me_dofs().len() {
+            vars.push(Var {
+                causality: Causality::Local,
+                variability: Variability::Continuous,
+                start: 0.0,
+            });
+        }
         let outputs = (0..vars.len() as u32)
             .filter(|&i| vars[i as usize].causality == Causality::Output)
             .collect();
@@ -608,7 +617,9 @@ impl Fuzzer<'_> {
         let (ty, guid, uri): (fmi2Type, &CStr, Option<&CStr>) = match variant {
             0 => (fmi2Type_fmi2CoSimulation, &bad_guid, Some(&fmu.uri)),
             1 => (fmi2Type_fmi2CoSimulation, &other_guid, Some(&fmu.uri)),
-            2 => (fmi2Type_fmi2ModelExchange, &good_guid, Some(&fmu.uri)),
+            // Neither Model Exchange (0) nor Co-Simulation (1). (This fuzzer models the CS
+            // state machine; ME instances are driven in tests/me_sequences.rs.)
+            2 => (2 as fmi2Type, &good_guid, Some(&fmu.uri)),
             3 => (fmi2Type_fmi2CoSimulation, &good_guid, Some(&bad_uri)),
             4 => (fmi2Type_fmi2CoSimulation, &good_guid, Some(&missing)),
             5 => (fmi2Type_fmi2CoSimulation, &good_guid, None),
@@ -1199,7 +1210,7 @@ impl Fuzzer<'_> {
                 None => refused = true,
                 Some(var) => {
                     refused |= match var.causality {
-                        Causality::Output => true,
+                        Causality::Output | Causality::Local => true,
                         Causality::Input => false,
                         Causality::Parameter => {
                             !(matches!(snap.s, S::Instantiated | S::Init)

@@ -58,9 +58,10 @@ fn rust_fmi_loads_steps_and_matches_the_native_engine_bit_for_bit() {
 
     let native_sim = Simulation::from_file(&root().join(EXAMPLE)).unwrap();
     let vrs = output_vrs(&native_sim);
+    // The model's variables, then three Model Exchange state variables per independent DOF.
     assert_eq!(
         md.model_variables.variables.len(),
-        native_sim.variables().len()
+        native_sim.variables().len() + 3 * native_sim.me_dofs().len()
     );
     for (sv, v) in md
         .model_variables

@@ -628,8 +628,7 @@ impl<M: FmuModel> Instance<M> {
         if self.machine == State::InitializationMode {
             self.ensure_initialized()?;
         }
-        self.model.me_states(x);
-        Ok(())
+        self.model.me_states(x).map_err(engine_error)
     }
 
     /// fmi2GetDerivatives.

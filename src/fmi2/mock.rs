@@ -288,9 +288,10 @@ impl FmuModel for Mock {
         self.s.x = x[0];
         self.s.v = x[1];
     }
-    fn me_states(&self, x: &mut [f64]) {
+    fn me_states(&self, x: &mut [f64]) -> crate::Result<()> {
         x[0] = self.s.x;
         x[1] = self.s.v;
+        Ok(())
     }
     fn me_derivatives(&mut self, dx: &mut [f64]) -> crate::Result<()> {
         dx[0] = self.s.v;

@@ -62,7 +62,7 @@ pub trait FmuModel: Sized + Send + 'static {
     fn me_enter(&mut self);
     fn me_set_time(&mut self, t: f64);
     fn me_set_states(&mut self, x: &[f64]);
-    fn me_states(&self, x: &mut [f64]);
+    fn me_states(&self, x: &mut [f64]) -> crate::Result<()>;
     fn me_derivatives(&mut self, dx: &mut [f64]) -> crate::Result<()>;
     fn me_event_indicators(&mut self, z: &mut [f64]) -> crate::Result<()>;
     /// State variable `k` (see above).

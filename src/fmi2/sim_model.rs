@@ -70,7 +70,7 @@ impl FmuModel for Simulation {
     fn me_set_states(&mut self, x: &[f64]) {
         Simulation::me_set_states(self, x)
     }
-    fn me_states(&self, x: &mut [f64]) {
+    fn me_states(&self, x: &mut [f64]) -> crate::Result<()> {
         Simulation::me_states(self, x)
     }
     fn me_derivatives(&mut self, dx: &mut [f64]) -> crate::Result<()> {

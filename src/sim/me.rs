@@ -8,7 +8,7 @@
 //! system's known event times (support crossings, table breakpoints); state events are the
 //! one-sided elements' switching functions ([`crate::system::System::event_indicators`]).
 
-use super::Simulation;
+use super::{SimError, Simulation};
 use crate::error::Result;
 use crate::integrators::Dynamics;
 use crate::units::{rate_of, Quantity};
@@ -59,6 +59,7 @@ impl Simulation {
 
     /// fmi2SetContinuousStates (`x.len() == 2 * nfree`, checked by the caller).
     pub fn me_set_states(&mut self, x: &[f64]) {
+        self.ensure_state();
         for (j, p) in x.chunks_exact(2).enumerate() {
             self.state.q[j] = p[0];
             self.state.v[j] = p[1];
@@ -67,17 +68,30 @@ impl Simulation {
         self.cache = None;
     }
 
+    /// The states exist once initialized (fmi2GetDerivatives in the Error state after a failed
+    /// initialization, for one, finds none).
+    fn me_ready(&self) -> Result<()> {
+        if self.initialized && self.state.q.len() == self.sys.nfree() {
+            Ok(())
+        } else {
+            Err(SimError::NotInitialized.into())
+        }
+    }
+
     /// fmi2GetContinuousStates.
-    pub fn me_states(&self, x: &mut [f64]) {
+    pub fn me_states(&self, x: &mut [f64]) -> Result<()> {
+        self.me_ready()?;
         let (q, v) = self.state_now();
         for (j, p) in x.chunks_exact_mut(2).enumerate() {
             p[0] = q[j];
             p[1] = v[j];
         }
+        Ok(())
     }
 
     /// The reduced accelerations at the current time and state.
     fn me_accel(&mut self) -> Result<Vec<f64>> {
+        self.ensure_state();
         let (q, v) = self.state_now();
         let mut a = vec![0.0; q.len()];
         self.sys.accel(self.time, &q, &v, &mut a)?;
@@ -86,6 +100,7 @@ impl Simulation {
 
     /// fmi2GetDerivatives: `(Yc', Yc'')`, interleaved as the states.
     pub fn me_derivatives(&mut self, dx: &mut [f64]) -> Result<()> {
+        self.me_ready()?;
         let a = self.me_accel()?;
         let (_, v) = self.state_now();
         for (j, p) in dx.chunks_exact_mut(2).enumerate() {
@@ -96,7 +111,9 @@ impl Simulation {
     }
 
     /// Value of state variable `k`: DOF `k / 3`, its position, velocity or acceleration.
+    /// Before initialization the states are zero, as the outputs computed from them.
     pub fn me_state_value(&mut self, k: usize) -> Result<f64> {
+        self.ensure_state();
         let j = k / 3;
         let (q, v) = self.state_now();
         Ok(match k % 3 {
@@ -108,6 +125,7 @@ impl Simulation {
 
     /// fmi2GetEventIndicators.
     pub fn me_event_indicators(&mut self, z: &mut [f64]) -> Result<()> {
+        self.me_ready()?;
         let (q, v) = self.state_now();
         let mut out = Vec::with_capacity(z.len());
         self.sys.event_indicators(self.time, &q, &v, &mut out)?;

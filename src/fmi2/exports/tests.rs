@@ -139,6 +139,17 @@ impl Fmu {
         Fmu::try_new("{}", None, 0).unwrap()
     }
     fn try_new(content: &str, guid: Option<&str>, logging_on: i32) -> Result<Fmu, Vec<String>> {
+        Fmu::try_new_as(fmi2Type_fmi2CoSimulation, content, guid, logging_on)
+    }
+    fn new_me() -> Fmu {
+        Fmu::try_new_as(fmi2Type_fmi2ModelExchange, "{}", None, 0).unwrap()
+    }
+    fn try_new_as(
+        ty: fmi2Type,
+        content: &str,
+        guid: Option<&str>,
+        logging_on: i32,
+    ) -> Result<Fmu, Vec<String>> {
         let (dir, res, g) = resources(content);
         let log = Box::new(Log::default());
         let cb = callbacks(&log);
@@ -149,7 +160,7 @@ impl Fmu {
         let c = unsafe {
             ffi::instantiate::<Mock>(
                 name.as_ptr(),
-                fmi2Type_fmi2CoSimulation,
+                ty,
                 guid.as_ptr(),
                 uri.as_ptr(),
                 &cb,
@@ -268,6 +279,163 @@ fn closed_form(k: f64, c: f64, x0: f64, a: f64, b: f64, t: f64) -> f64 {
 // (omega h)^4 / 120 * omega t ~ 1e-13 per unit amplitude over a few seconds; 1e-9 leaves room
 // for the shortened last steps and is far below any modelling effect tested.
 const TOL: f64 = 1e-9;
+
+/// The mock's derivatives through fmi2SetTime, fmi2SetContinuousStates, fmi2GetDerivatives.
+fn me_derivs(f: &Fmu, t: f64, x: &[f64; 2]) -> [f64; 2] {
+    let mut dx = [0.0; 2];
+    // SAFETY: live instance; arrays of 2.
+    unsafe {
+        assert_eq!(ffi::set_time::<Mock>(f.c, t), OK);
+        assert_eq!(ffi::set_states::<Mock>(f.c, x.as_ptr(), 2), OK);
+        assert_eq!(
+            ffi::fill::<Mock>(f.c, Function::GetDerivatives, dx.as_mut_ptr(), 2),
+            OK
+        );
+    }
+    dx
+}
+
+#[test]
+fn model_exchange_with_the_hosts_rk4_matches_the_closed_form_through_a_time_event() {
+    let f = Fmu::new_me();
+    f.init();
+    assert_eq!(
+        f.state(),
+        State::EventMode,
+        "initialization ends in event mode"
+    );
+    let mut info = fmi2EventInfo::default();
+    // SAFETY: live instance; `info` and the arrays are valid.
+    unsafe {
+        assert_eq!(ffi::new_discrete_states::<Mock>(f.c, &mut info), OK);
+        assert_eq!((info.nextEventTimeDefined, info.nextEventTime), (1, 1.0));
+        assert_eq!(
+            ffi::simple::<Mock>(f.c, Function::EnterContinuousTimeMode),
+            OK
+        );
+    }
+    assert_eq!(f.state(), State::ContinuousTimeMode);
+    let mut x = [0.0; 2];
+    unsafe {
+        let mut nominal = [0.0; 2];
+        assert_eq!(
+            ffi::fill::<Mock>(f.c, Function::GetContinuousStates, x.as_mut_ptr(), 2),
+            OK
+        );
+        assert_eq!(
+            ffi::fill::<Mock>(
+                f.c,
+                Function::GetNominalsOfContinuousStates,
+                nominal.as_mut_ptr(),
+                2
+            ),
+            OK
+        );
+        assert_eq!(nominal, [1.0, 1.0]);
+    }
+    assert_eq!(x, [1.0, 0.0], "x0 = 1 at rest");
+    let h = 1e-3;
+    let mut t = 0.0;
+    for k in 1..=2000 {
+        let k1 = me_derivs(&f, t, &x);
+        let y = [x[0] + 0.5 * h * k1[0], x[1] + 0.5 * h * k1[1]];
+        let k2 = me_derivs(&f, t + 0.5 * h, &y);
+        let y = [x[0] + 0.5 * h * k2[0], x[1] + 0.5 * h * k2[1]];
+        let k3 = me_derivs(&f, t + 0.5 * h, &y);
+        let y = [x[0] + h * k3[0], x[1] + h * k3[1]];
+        let k4 = me_derivs(&f, t + h, &y);
+        for i in 0..2 {
+            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        t = k as f64 * h;
+        if k == 1000 {
+            // The time event at t = 1: event mode, the next event (none), back.
+            unsafe {
+                assert_eq!(ffi::set_time::<Mock>(f.c, t), OK);
+                assert_eq!(ffi::simple::<Mock>(f.c, Function::EnterEventMode), OK);
+                assert_eq!(ffi::new_discrete_states::<Mock>(f.c, &mut info), OK);
+                assert_eq!(info.nextEventTimeDefined, 0);
+                assert_eq!(
+                    ffi::simple::<Mock>(f.c, Function::EnterContinuousTimeMode),
+                    OK
+                );
+            }
+        }
+    }
+    let want = closed_form(4.0, 0.4, 1.0, 0.0, 0.0, t);
+    assert!((x[0] - want).abs() < TOL, "{} vs {want}", x[0]);
+    // The event indicator (the mock's x) is read at the state set last.
+    let mut z = [0.0];
+    unsafe {
+        assert_eq!(ffi::set_states::<Mock>(f.c, x.as_ptr(), 2), OK);
+        assert_eq!(
+            ffi::fill::<Mock>(f.c, Function::GetEventIndicators, z.as_mut_ptr(), 1),
+            OK
+        );
+    }
+    assert_eq!(z[0], x[0]);
+}
+
+#[test]
+fn functions_of_the_other_interface_answer_error_with_a_logged_reason() {
+    // fmi2DoStep on an ME instance.
+    let me = Fmu::try_new_as(fmi2Type_fmi2ModelExchange, "{}", None, 1).unwrap();
+    me.init();
+    assert_eq!(me.step(0.0, 0.1), ERROR);
+    assert_eq!(me.state(), State::Error);
+    let m = me.messages();
+    assert!(
+        m.iter()
+            .any(|s| s.contains("fmi2DoStep") && s.contains("ModelExchange")),
+        "{m:?}"
+    );
+    // fmi2SetTime and fmi2GetDerivatives on a CS instance.
+    let cs = Fmu::new();
+    cs.init();
+    unsafe {
+        assert_eq!(ffi::set_time::<Mock>(cs.c, 0.5), ERROR);
+    }
+    assert_eq!(cs.state(), State::Error);
+    assert!(
+        cs.messages().iter().any(|s| s.contains("fmi2SetTime")),
+        "{:?}",
+        cs.messages()
+    );
+    // Wrong array lengths, and a parameter set in continuous-time mode, are refused too.
+    let me = Fmu::new_me();
+    me.init();
+    let mut info = fmi2EventInfo::default();
+    unsafe {
+        assert_eq!(ffi::new_discrete_states::<Mock>(me.c, &mut info), OK);
+        assert_eq!(
+            ffi::simple::<Mock>(me.c, Function::EnterContinuousTimeMode),
+            OK
+        );
+        let mut dx = [0.0; 3];
+        assert_eq!(
+            ffi::fill::<Mock>(me.c, Function::GetDerivatives, dx.as_mut_ptr(), 3),
+            ERROR
+        );
+    }
+    let me = Fmu::new_me();
+    me.init();
+    unsafe {
+        assert_eq!(ffi::new_discrete_states::<Mock>(me.c, &mut info), OK);
+        assert_eq!(
+            ffi::simple::<Mock>(me.c, Function::EnterContinuousTimeMode),
+            OK
+        );
+    }
+    assert_eq!(
+        me.set(mock::VR_C, 1.0),
+        ERROR,
+        "tunable parameter in CT mode"
+    );
+    assert!(me
+        .messages()
+        .iter()
+        .any(|s| s.contains("continuous-time mode")));
+}
 
 #[test]
 fn free_vibration_matches_the_closed_form() {
