@@ -115,7 +115,7 @@ impl OneSidedLaw for ContactLaw {
     fn n_indicators(&self) -> usize {
         2
     }
-    /// The gap `e0 - e` (touch-down and lift-off: the damper's force jumps there) and the
+    /// The penetration `e0 - e` (touch-down and lift-off: the damper's force jumps there) and the
     /// spring-damper's compression `-(k (e - e0) + c e')` (the force reaches 0 while touching).
     fn indicators(&self, e: f64, ed: f64, out: &mut Vec<f64>) {
         out.push(self.e0 - e);
@@ -129,6 +129,40 @@ mod tests {
     use crate::elements::beam::linear_test::*;
     use crate::elements::{mass, EvalCtx};
     use serde_json::json;
+
+    #[test]
+    fn event_indicators_change_sign_where_the_law_switches() {
+        // Ground below, axle above: e = z, e0 = 0 (no static load). The first indicator is
+        // positive exactly while the ends touch, the second exactly while the contact pushes.
+        let d = dofmap(&[("axle", &["z"])]);
+        let t = make(
+            &d,
+            build,
+            json!({"b": {"node": "axle"}, "direction": "z", "k": 2.0e5, "c": 500.0}),
+        );
+        assert_eq!(t.n_event_indicators(), 2);
+        for (z, zd) in [
+            (0.01, 0.0),
+            (-0.01, 0.0),
+            (-0.01, 10.0),
+            (-0.01, -1.0),
+            (0.001, -3.0),
+        ] {
+            let mut z_ind = Vec::new();
+            t.event_indicators(&eval(0.0), &[z], &[zd], &mut z_ind);
+            let mut f = vec![0.0];
+            t.add_forces(&eval(0.0), &[z], &[zd], &mut f);
+            assert_eq!(z_ind[0] > 0.0, z < 0.0, "touching at {z}");
+            if z < 0.0 {
+                assert_eq!(
+                    z_ind[1] > 0.0,
+                    f[0] != 0.0,
+                    "force at ({z}, {zd}): {}",
+                    f[0]
+                );
+            }
+        }
+    }
 
     #[test]
     fn pushes_in_compression_and_never_pulls() {
