@@ -141,6 +141,17 @@ impl SweepSpec {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."));
+        Self::from_args_with_model(a, model_text, base_dir, a.model.display().to_string())
+    }
+
+    /// [`SweepSpec::from_args`] with the model given (its text, data-file directory and label)
+    /// instead of read from `a.model`: the Python package sweeps models held in memory.
+    pub fn from_args_with_model(
+        a: &SweepArgs,
+        model_text: String,
+        base_dir: PathBuf,
+        model_label: String,
+    ) -> Result<SweepSpec> {
         let cases = case_source(a)?;
         let metrics: Vec<Metric> = a
             .metrics
@@ -163,7 +174,7 @@ impl SweepSpec {
         Ok(SweepSpec {
             model_text,
             base_dir,
-            model_label: a.model.display().to_string(),
+            model_label,
             cases,
             seeds: a.seeds.map(|count| Seeds {
                 count,
