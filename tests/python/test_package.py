@@ -274,10 +274,17 @@ def readme_example() -> str:
 def test_readme_example_runs(tmp_path):
     code = readme_example()
     assert len(code.strip().splitlines()) <= 12
-    proc = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True,
-                          env={**os.environ, "GUIDEWAY_OUT": str(tmp_path)})
+    # In a scratch folder that sees the examples: the example writes runs/py/.
+    (tmp_path / "examples").symlink_to(REPO / "examples")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
+                          text=True)
     assert proc.returncode == 0, proc.stderr
-    assert (tmp_path / "qc.fmu").is_file()
+    out = proc.stdout.splitlines()
+    assert out[0] == cli("check", QUARTER_CAR).stdout.strip().replace(str(QUARTER_CAR),
+                                                                     "examples/quarter_car_iso8608.json")
+    assert (tmp_path / "runs" / "py" / "soft_tire.fmu").is_file()
+    assert json.loads((tmp_path / "runs" / "py" / "soft_tire.json").read_text())["elements"][3]["k"] == 200000
+    assert (tmp_path / "runs" / "py" / "speeds" / "cases.csv").is_file()
 
 
 def test_pip_install_alone_gives_a_working_guideway_export(tmp_path):

@@ -14,9 +14,10 @@ from __future__ import annotations
 import json
 import os
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Union
 
-import numpy as np
+if TYPE_CHECKING:
+    import numpy as np
 
 from . import _native
 
@@ -245,6 +246,8 @@ class Results:
     MTVV, crest factor, Sperling's Wz of the translational accelerations, in SI), `stats`."""
 
     def __init__(self, d: Dict[str, Any]):
+        import numpy as np  # here, so that the `guideway` command needs no numpy
+
         self.channels: List[str] = list(d["names"])
         n = len(self.channels)
         self.time = np.frombuffer(d["time"], dtype=np.float64)
@@ -261,7 +264,7 @@ class Results:
         self.comfort: Dict[str, Dict[str, Any]] = d["comfort"]
         self._index = {c: j for j, c in enumerate(self.channels)}
 
-    def __getitem__(self, name: str) -> np.ndarray:
+    def __getitem__(self, name: str) -> "np.ndarray":
         if name == "time":
             return self.time
         try:
@@ -313,6 +316,8 @@ class SweepResult:
 
 def _read_cases(path: Path) -> Dict[str, Any]:
     import csv
+
+    import numpy as np
     with open(path, newline="", encoding="utf-8") as f:
         rows = list(csv.reader(f))
     head, body = rows[0], rows[1:]
