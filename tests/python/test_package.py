@@ -326,3 +326,47 @@ def test_pip_install_alone_gives_a_working_guideway_export(tmp_path):
     # the difference is the grid's rounding, far below 1e-8 of the range.
     z = native["body.z"]
     assert np.max(np.abs(res["body.z"] - z)) <= 1e-8 * np.ptp(z)
+
+
+def _other_cpythons():
+    """CPython 3.9+ interpreters on this machine other than the running one (PATH, pyenv)."""
+    found = {}
+    cands = [shutil.which(f"python3.{m}") for m in range(9, 15)]
+    cands += sorted(str(p) for p in Path.home().glob(".pyenv/versions/3.*/bin/python3"))
+    for c in filter(None, cands):
+        v = subprocess.run([c, "-c", "import sys; print('%d.%d' % sys.version_info[:2])"],
+                           capture_output=True, text=True).stdout.strip()
+        if v and tuple(map(int, v.split("."))) >= (3, 9) and v != "%d.%d" % sys.version_info[:2]:
+            found.setdefault(v, c)
+    return found
+
+
+def _oldest_and_newest():
+    v = sorted(_other_cpythons(), key=lambda x: tuple(map(int, x.split("."))))
+    return sorted({v[0], v[-1]}) if v else ["none"]
+
+
+@pytest.fixture(scope="module")
+def unpacked_wheel(tmp_path_factory):
+    # pip of this venv unpacks the wheel (its tag fits 3.9+); each interpreter then imports it.
+    d = tmp_path_factory.mktemp("site")
+    wheel = next((REPO / "target" / "wheels").glob("guideway-*.whl"))
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-index", "--no-deps",
+                    "--disable-pip-version-check", "--target", str(d), str(wheel)], check=True)
+    return d
+
+
+@pytest.mark.parametrize("version", _oldest_and_newest())
+def test_one_abi3_wheel_serves_other_cpythons(unpacked_wheel, version):
+    pys = _other_cpythons()
+    if version not in pys:
+        pytest.skip("no CPython 3.9+ here besides the running one")
+    code = (f"import sys; sys.path.insert(0, {str(unpacked_wheel)!r})\nimport guideway\n"
+            "assert guideway.__file__.startswith(sys.path[0])\n"
+            f"print(guideway.Model.load({str(QUARTER_CAR)!r}).check()['line'])\n"
+            "try:\n    guideway.Model.from_dict({'nodes': 3}).check()\n"
+            "except guideway.ModelError as e:\n    print(e.path, e.value)\n")
+    out = subprocess.run([pys[version], "-I", "-c", code], capture_output=True, text=True,
+                         env={"PATH": "/usr/bin:/bin"}, cwd=unpacked_wheel)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines() == [cli("check", QUARTER_CAR).stdout.strip(), "$.nodes 3"]
