@@ -104,6 +104,12 @@ fn methods() -> Vec<Method> {
             h_init: None,
             h_min: None,
         },
+        Method::Dop853 {
+            rtol: 1e-6,
+            atol: 1e-9,
+            h_init: None,
+            h_min: None,
+        },
     ];
     for order in 1..=5 {
         v.push(Method::Abm { order });
@@ -117,6 +123,7 @@ fn the_time_loop_does_not_allocate_once_warmed_up() {
     let mut failures = Vec::new();
     for m in methods() {
         let mut integ = m.build();
+        let integ_adaptive = integ.is_adaptive();
         let mut state = State {
             t: 0.0,
             q: vec![0.01, 0.0, -0.01],
@@ -134,6 +141,13 @@ fn the_time_loop_does_not_allocate_once_warmed_up() {
             horizon: 10.0,
         };
         let mut t = 0.0;
+        // The adaptive methods also restart at events (every 7 ms) on the way: the restart
+        // re-evaluates the first stage in place.
+        let events: Vec<f64> = if integ.is_adaptive() {
+            (1..=100).map(|k| 7e-3 * k as f64).collect()
+        } else {
+            vec![]
+        };
         let mut step = |t_end: f64, driver: &mut Driver, state: &mut State, stats: &mut Stats| {
             driver
                 .advance_observed(
@@ -141,7 +155,7 @@ fn the_time_loop_does_not_allocate_once_warmed_up() {
                     integ.as_mut(),
                     state,
                     t_end,
-                    &[],
+                    &events,
                     ctl,
                     stats,
                     &mut NoObserver,
@@ -159,7 +173,8 @@ fn the_time_loop_does_not_allocate_once_warmed_up() {
             step(t, &mut driver, &mut state, &mut stats);
         }
         let n = allocations() - before;
-        assert!(stats.steps - steps > 1000, "{m:?}: the loop ran");
+        let min_steps = if integ_adaptive { 100 } else { 1000 };
+        assert!(stats.steps - steps > min_steps, "{m:?}: the loop ran");
         if n != 0 {
             failures.push(format!(
                 "{m:?}: {n} allocations in {} steps",

@@ -10,14 +10,18 @@
 //! Controller as in dop853.f: `h_new = h / max(1/6, min(3, err^(1/8) / 0.9))`, no growth right
 //! after a rejection; Hairer's starting step (order 8). The driver caps every step by the time to
 //! the next event and the step lands there exactly; a step cut by that cap keeps the earlier
-//! proposal for the next one.
+//! proposal for the next one, and so does the restart at the event (only the first stage is
+//! evaluated again there, as the right limit). (dop853.f's default `beta` is 0: no PI term.)
 //!
 //! Dense output: the 7th-order continuous extension of dop853.f (three more stages per step,
 //! evaluated only when asked for: [`Dop853::dense`]). Coefficients transcribed from dop853.f
 //! (the same digits as scipy's `dop853_coefficients.py`).
 
 use super::dense::{Dense, Form};
-use super::{smallest_step, Dynamics, History, Integrator, State, Stats};
+use super::{
+    adaptive_restart_at_event, default_err_old, smallest_step, Dynamics, History, Integrator,
+    State, Stats,
+};
 use crate::error::IntegratorError;
 
 /// Safety factor of the step controller (dop853.f `safe`).
@@ -329,6 +333,10 @@ pub struct Dop853 {
     y0: Vec<f64>,
     yt: Vec<f64>,
     y1: Vec<f64>,
+    /// Running stage sums (the solution's, the two error estimates').
+    acc: Vec<f64>,
+    d5: Vec<f64>,
+    d3: Vec<f64>,
     /// The last accepted step: its start time and length (`None` before the first, and after
     /// a dense output has been built for it it stays valid until the next step).
     last: Option<(f64, f64)>,
@@ -349,6 +357,9 @@ impl Dop853 {
             y0: vec![],
             yt: vec![],
             y1: vec![],
+            acc: vec![],
+            d5: vec![],
+            d3: vec![],
             last: None,
             dense: vec![],
             dense_ready: false,
@@ -361,6 +372,9 @@ impl Dop853 {
             self.y0 = vec![0.0; 2 * n];
             self.yt = vec![0.0; 2 * n];
             self.y1 = vec![0.0; 2 * n];
+            self.acc = vec![0.0; 2 * n];
+            self.d5 = vec![0.0; 2 * n];
+            self.d3 = vec![0.0; 2 * n];
             self.dense = vec![vec![0.0; 2 * n]; 7];
             self.last = None;
             self.dense_ready = false;
@@ -384,17 +398,17 @@ impl Dop853 {
         Ok(())
     }
 
-    /// `yt = y0 + h sum_j A[i][j] k[j]`.
+    /// `yt = y0 + h sum_j A[i][j] k[j]`: axpy over whole rows (`acc` the running sum), the
+    /// zero coefficients skipped, in the order of the textbook loop (bit for bit).
     fn stage_point(&mut self, i: usize, h: f64) {
-        let row = A[i];
-        for (m, yt) in self.yt.iter_mut().enumerate() {
-            let mut s = 0.0;
-            for (j, &a) in row.iter().enumerate() {
-                if a != 0.0 {
-                    s += a * self.k[j][m];
-                }
+        self.acc.fill(0.0);
+        for (j, &a) in A[i].iter().enumerate() {
+            if a != 0.0 {
+                axpy(&mut self.acc, a, &self.k[j]);
             }
-            *yt = self.y0[m] + h * s;
+        }
+        for ((yt, y0), s) in self.yt.iter_mut().zip(&self.y0).zip(&self.acc) {
+            *yt = y0 + h * s;
         }
     }
 
@@ -454,7 +468,9 @@ impl Dop853 {
         self.y0[..n].copy_from_slice(&state.q);
         self.y0[n..].copy_from_slice(&state.v);
         let fsal = match &state.history {
-            History::Adaptive { h, fsal: Some(a) } if a.len() == n => Some((*h, a)),
+            History::Adaptive {
+                h, fsal: Some(a), ..
+            } if a.len() == n => Some((*h, a)),
             _ => None,
         };
         if let Some((h, a)) = fsal {
@@ -484,18 +500,22 @@ impl Dop853 {
             self.stage_point(i, h);
             self.eval(sys, t + c * h, i, stats)?;
         }
+        // The weighted sums as axpy over whole rows (`acc`: the solution's, `d5`, `d3`: the
+        // error estimates'), then one fused pass for the end point and the two norms.
+        self.acc.fill(0.0);
+        self.d5.fill(0.0);
+        self.d3.fill(0.0);
+        for j in 0..STAGES {
+            let kj = &self.k[j];
+            axpy(&mut self.acc, B[j], kj);
+            axpy(&mut self.d5, E5[j], kj);
+            axpy(&mut self.d3, E3[j], kj);
+        }
         let (mut e5, mut e3) = (0.0, 0.0);
-        for m in 0..self.y1.len() {
-            let (mut s, mut d5, mut d3) = (0.0, 0.0, 0.0);
-            for j in 0..STAGES {
-                let kj = self.k[j][m];
-                s += B[j] * kj;
-                d5 += E5[j] * kj;
-                d3 += E3[j] * kj;
-            }
-            let y1 = self.y0[m] + h * s;
-            self.y1[m] = y1;
-            let sk = self.atol + self.rtol * self.y0[m].abs().max(y1.abs());
+        let it = self.y1.iter_mut().zip(&self.y0).zip(&self.acc);
+        for (((y1, &y0), s), (d5, d3)) in it.zip(self.d5.iter().zip(&self.d3)) {
+            *y1 = y0 + h * s;
+            let sk = self.atol + self.rtol * y0.abs().max(y1.abs());
             e5 += (d5 / sk).powi(2);
             e3 += (d3 / sk).powi(2);
         }
@@ -570,6 +590,7 @@ impl Dop853 {
             History::Adaptive {
                 h: hh,
                 fsal: Some(a),
+                ..
             } if a.len() == n => {
                 *hh = h_next;
                 a.copy_from_slice(a_new);
@@ -578,9 +599,18 @@ impl Dop853 {
                 *other = History::Adaptive {
                     h: h_next,
                     fsal: Some(a_new.to_vec()),
+                    err_old: default_err_old(),
                 }
             }
         }
+    }
+}
+
+/// `y += a x`, in order.
+#[inline]
+fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
+    for (y, x) in y.iter_mut().zip(x) {
+        *y += a * x;
     }
 }
 
@@ -612,7 +642,7 @@ impl Integrator for Dop853 {
     fn dense_output(
         &mut self,
         sys: &mut dyn Dynamics,
-        prev: &State,
+        t0: f64,
         state: &State,
         dense: &mut Dense,
         stats: &mut Stats,
@@ -620,14 +650,14 @@ impl Integrator for Dop853 {
         let Some((t_old, h)) = self.last else {
             return Ok(false);
         };
-        if t_old != prev.t {
+        if t_old != t0 {
             return Ok(false); // not the step just taken (cannot happen through the driver)
         }
         if !self.dense_ready {
             self.build_dense(sys, t_old, h, stats)?;
         }
         let n = state.q.len();
-        dense.t0 = prev.t;
+        dense.t0 = t0;
         dense.t1 = state.t;
         dense.form = Form::Power;
         dense.reshape(7, n);
@@ -715,6 +745,16 @@ impl Integrator for Dop853 {
             rejected = true;
             h /= fac.max(1.0);
         }
+    }
+
+    /// Keeps the proposal; re-evaluates the first stage (the right limit) in place.
+    fn restart_at_event(
+        &mut self,
+        sys: &mut dyn Dynamics,
+        state: &mut State,
+        stats: &mut Stats,
+    ) -> Result<(), IntegratorError> {
+        adaptive_restart_at_event(sys, state, stats)
     }
 }
 

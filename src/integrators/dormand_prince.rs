@@ -2,24 +2,40 @@
 //! fifth-order solution is propagated (local extrapolation), the embedded fourth-order one
 //! estimates the error. First same as last: the last stage is the derivative at the new point.
 //!
-//! Error norm and controller as in Hairer, Norsett, Wanner, *Solving ODEs I*, II.4:
-//! `err = sqrt(1/N sum (e_i / sc_i)^2)`, `sc_i = atol + rtol max(|y0_i|, |y1_i|)`, accepted for
-//! `err <= 1`, next step `h * min(FAC_MAX, max(FAC_MIN, SAFETY err^(-1/5)))` (no growth right
-//! after a rejection). The starting step is Hairer's algorithm (ibid., p. 169), capped by `h_max`:
-//! at an exact equilibrium `f = 0` it gives 1e-6 s, and the step then grows by at most
-//! `FAC_MAX` per step, so a start from rest does not stride over the first loads; the driver
-//! caps every step by the time to the next event.
+//! Error norm and controller as in Hairer, Norsett, Wanner, *Solving ODEs I*, II.4, and Hairer's
+//! code dopri5.f: `err = sqrt(1/N sum (e_i / sc_i)^2)`, `sc_i = atol + rtol max(|y0_i|, |y1_i|)`,
+//! accepted for `err <= 1`; the step proposed by dopri5.f's stabilized (PI) controller,
+//! `h_new = h / (err^(1/5 - 0.75 beta) / err_old^beta / SAFETY)`, beta = 0.07, the factor within
+//! `[FAC_MIN, FAC_MAX]` (no growth right after a rejection; a rejected step shrinks by the I part
+//! alone). Where the step is limited by stability rather than accuracy, the plain controller
+//! (beta = 0) oscillates between too large and rejected steps; the PI term damps that (ibid.
+//! IV.2). `err_old` lives in the history, so a restored run steps the same way. At a known event
+//! the method keeps its proposal and re-evaluates only its first stage (the right limit).
+//! The starting step is Hairer's algorithm (ibid., p. 169), capped by `h_max`: at an exact
+//! equilibrium `f = 0` it gives 1e-6 s, and the step then grows by at most `FAC_MAX` per step, so
+//! a start from rest does not stride over the first loads; the driver caps every step by the
+//! time to the next event.
 
 use super::tableau::Tableau;
-use super::{smallest_step, Dynamics, History, Integrator, State, Stats};
+use super::{
+    adaptive_restart_at_event, default_err_old, smallest_step, Dynamics, History, Integrator,
+    State, Stats,
+};
 use crate::error::IntegratorError;
 
-/// Safety factor of the step controller.
+/// Safety factor of the step controller (dopri5.f `safe`).
 const SAFETY: f64 = 0.9;
-/// Largest growth of the step from one step to the next.
-const FAC_MAX: f64 = 5.0;
-/// Largest reduction.
+/// Largest growth of the step from one step to the next (dopri5.f `fac2`).
+const FAC_MAX: f64 = 10.0;
+/// Largest reduction (dopri5.f `fac1`).
 const FAC_MIN: f64 = 0.2;
+/// The PI controller's weight of the previous step's error (dopri5.f `beta`: its default is
+/// 0.04, values up to 0.1 are allowed). On problem 2 at the bench's criterion 0.07 needs about
+/// 8,800 evaluations for 3 s and 0.04 about 9,600 (rejections: 22 against 150), beta = 0, the
+/// plain controller, 10,800 (325 rejections); `benches/problem2 --once ... --reference`.
+const BETA: f64 = 0.07;
+/// The weight of this step's error: `1/5 - 0.75 beta` (dopri5.f `expo1`).
+const EXPO1: f64 = 0.2 - 0.75 * BETA;
 
 /// Adaptive Dormand-Prince 5(4).
 #[derive(Debug, Clone)]
@@ -29,12 +45,22 @@ pub struct DormandPrince {
     h_init: Option<f64>,
     h_min: Option<f64>,
     tab: Tableau,
-    // scratch: stage derivatives of q (velocities) and v (accelerations)
-    kq: Vec<Vec<f64>>,
-    kv: Vec<Vec<f64>>,
-    tq: Vec<f64>,
-    tv: Vec<f64>,
-    a0: Vec<f64>,
+    /// Stage derivatives `[v; a]` of the first-order form, one row of length 2n per stage, in
+    /// one flat vector (the stage sums are axpy loops over whole rows).
+    k: Vec<f64>,
+    /// The start of the step `[q; v]`, the stage point (the last one: the new point), and the
+    /// running stage sum.
+    y0: Vec<f64>,
+    yt: Vec<f64>,
+    acc: Vec<f64>,
+}
+
+/// `y += a x`, in order (the stage sums keep the order of the textbook loop, bit for bit).
+#[inline]
+fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
+    for (y, x) in y.iter_mut().zip(x) {
+        *y += a * x;
+    }
 }
 
 impl DormandPrince {
@@ -46,65 +72,84 @@ impl DormandPrince {
             h_init,
             h_min,
             tab: Tableau::dormand_prince(),
-            kq: vec![],
-            kv: vec![],
-            tq: vec![],
-            tv: vec![],
-            a0: vec![],
+            k: vec![],
+            y0: vec![],
+            yt: vec![],
+            acc: vec![],
         }
     }
 
     fn resize(&mut self, n: usize) {
         let s = self.tab.b.len();
-        if self.tq.len() != n || self.kq.len() != s {
-            self.kq = vec![vec![0.0; n]; s];
-            self.kv = vec![vec![0.0; n]; s];
-            self.tq = vec![0.0; n];
-            self.tv = vec![0.0; n];
-            self.a0 = vec![0.0; n];
+        if self.y0.len() != 2 * n || self.k.len() != 2 * n * s {
+            self.k = vec![0.0; 2 * n * s];
+            self.y0 = vec![0.0; 2 * n];
+            self.yt = vec![0.0; 2 * n];
+            self.acc = vec![0.0; 2 * n];
         }
     }
 
-    /// RMS norm of `(x_q, x_v) / sc` with `sc = atol + rtol |y|`.
-    fn norm(&self, q: &[f64], v: &[f64], xq: &[f64], xv: &[f64]) -> f64 {
+    /// Row `i` of the stage derivatives.
+    fn row(&self, i: usize) -> &[f64] {
+        let m = self.y0.len();
+        &self.k[i * m..(i + 1) * m]
+    }
+
+    /// The derivative `[v; a]` at the stage point `yt` (time `t`) into row `i`.
+    fn eval(
+        &mut self,
+        sys: &mut dyn Dynamics,
+        t: f64,
+        i: usize,
+        stats: &mut Stats,
+    ) -> Result<(), IntegratorError> {
+        let m = self.y0.len();
+        let n = m / 2;
+        let (q, v) = self.yt.split_at(n);
+        let (kq, kv) = self.k[i * m..(i + 1) * m].split_at_mut(n);
+        kq.copy_from_slice(v);
+        sys.accel(t, q, v, kv)?;
+        stats.evaluations += 1;
+        Ok(())
+    }
+
+    /// RMS norm of `x / sc` over the first-order state, `sc = atol + rtol |y|`.
+    fn norm(&self, y: &[f64], x: &[f64]) -> f64 {
         let mut s = 0.0;
-        for (y, x) in q.iter().zip(xq).chain(v.iter().zip(xv)) {
+        for (y, x) in y.iter().zip(x) {
             let r = x / (self.atol + self.rtol * y.abs());
             s += r * r;
         }
-        (s / (2 * q.len()).max(1) as f64).sqrt()
+        (s / y.len().max(1) as f64).sqrt()
     }
 
-    /// Hairer's starting step (*Solving ODEs I*, II.4, p. 169), with `self.kv[0] = a(t0)`.
-    #[allow(clippy::needless_range_loop)] // parallel arrays of one DOF index
+    /// Hairer's starting step (*Solving ODEs I*, II.4, p. 169), with row 0 the derivative at
+    /// the start; uses `yt`, `acc` and row 1 as scratch.
     fn initial_step(
         &mut self,
         sys: &mut dyn Dynamics,
-        state: &State,
+        t: f64,
         h_max: f64,
         stats: &mut Stats,
     ) -> Result<f64, IntegratorError> {
-        let (q, v) = (&state.q, &state.v);
-        let d0 = self.norm(q, v, q, v);
-        let d1 = self.norm(q, v, v, &self.kv[0]);
+        let m = self.y0.len();
+        let d0 = self.norm(&self.y0, &self.y0);
+        let d1 = self.norm(&self.y0, self.row(0));
         let h0 = if d0 < 1e-5 || d1 < 1e-5 {
             1e-6
         } else {
             0.01 * d0 / d1
         }
         .min(h_max);
-        for i in 0..q.len() {
-            self.tq[i] = q[i] + h0 * v[i];
-            self.tv[i] = v[i] + h0 * self.kv[0][i];
+        for j in 0..m {
+            self.yt[j] = self.y0[j] + h0 * self.k[j];
         }
-        sys.accel(state.t + h0, &self.tq, &self.tv, &mut self.kv[1])?;
-        stats.evaluations += 1;
-        // Difference of the derivatives, over h0: dq = (tv - v)/h0, dv = (a1 - a0)/h0.
-        for i in 0..q.len() {
-            self.kq[1][i] = (self.tv[i] - v[i]) / h0;
-            self.kq[2][i] = (self.kv[1][i] - self.kv[0][i]) / h0;
+        self.eval(sys, t + h0, 1, stats)?;
+        // Difference of the derivatives over h0: ((tv - v)/h0, (a1 - a0)/h0).
+        for j in 0..m {
+            self.acc[j] = (self.k[m + j] - self.k[j]) / h0;
         }
-        let d2 = self.norm(q, v, &self.kq[1], &self.kq[2]);
+        let d2 = self.norm(&self.y0, &self.acc);
         let p = self.tab.order as f64;
         let h1 = if d1.max(d2) <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
@@ -114,116 +159,106 @@ impl DormandPrince {
         Ok((100.0 * h0).min(h1).min(h_max))
     }
 
-    /// The derivative at the current point into `a0` (first same as last when the history has
-    /// it) and the proposed step.
+    /// Load the start of the step into `y0` and its derivative into row 0 (first same as last
+    /// when the history has it); return the proposed step and the controller's memory.
     fn start(
         &mut self,
         sys: &mut dyn Dynamics,
         state: &State,
         h_max: f64,
         stats: &mut Stats,
-    ) -> Result<f64, IntegratorError> {
+    ) -> Result<(f64, f64), IntegratorError> {
         let n = state.q.len();
-        let t = state.t;
-        Ok(match &state.history {
-            History::Adaptive { h, fsal: Some(a) } if a.len() == n => {
-                self.a0.copy_from_slice(a);
-                *h
+        self.y0[..n].copy_from_slice(&state.q);
+        self.y0[n..].copy_from_slice(&state.v);
+        self.k[..n].copy_from_slice(&state.v);
+        match &state.history {
+            History::Adaptive {
+                h,
+                fsal: Some(a),
+                err_old,
+            } if a.len() == n => {
+                self.k[n..2 * n].copy_from_slice(a);
+                return Ok((*h, *err_old));
             }
-            History::Adaptive { h, .. } => {
-                sys.accel(t, &state.q, &state.v, &mut self.a0)?;
-                stats.evaluations += 1;
-                *h
-            }
-            _ => {
-                sys.accel(t, &state.q, &state.v, &mut self.a0)?;
-                stats.evaluations += 1;
-                self.kv[0].copy_from_slice(&self.a0);
-                match self.h_init {
-                    Some(h) => h,
-                    None => self.initial_step(sys, state, h_max, stats)?,
-                }
-            }
+            _ => {}
+        }
+        self.yt.copy_from_slice(&self.y0);
+        self.eval(sys, state.t, 0, stats)?;
+        Ok(match (&state.history, self.h_init) {
+            (History::Adaptive { h, err_old, .. }, _) => (*h, *err_old),
+            (_, Some(h)) => (h, default_err_old()),
+            _ => (
+                self.initial_step(sys, state.t, h_max, stats)?,
+                default_err_old(),
+            ),
         })
     }
 
-    /// The stages of a step of size `h` from `state` into `kq`, `kv`; the last stage point,
-    /// the fifth-order solution (FSAL), is left in `tq`, `tv`.
+    /// Stages 2..7 of a step of size `h` from `t` into rows 1..7; the last stage point, the
+    /// fifth-order solution (first same as last), is left in `yt`.
     fn stages(
         &mut self,
         sys: &mut dyn Dynamics,
-        state: &State,
+        t: f64,
         h: f64,
         stats: &mut Stats,
     ) -> Result<(), IntegratorError> {
-        let n = state.q.len();
-        let s = self.tab.b.len();
-        self.kq[0].copy_from_slice(&state.v);
-        self.kv[0].copy_from_slice(&self.a0);
-        for i in 1..s {
-            let ai = &self.tab.a[i];
-            for j in 0..n {
-                let mut dq = 0.0;
-                let mut dv = 0.0;
-                for (l, &alj) in ai.iter().enumerate() {
-                    dq += alj * self.kq[l][j];
-                    dv += alj * self.kv[l][j];
-                }
-                self.tq[j] = state.q[j] + h * dq;
-                self.tv[j] = state.v[j] + h * dv;
+        let m = self.y0.len();
+        for i in 1..self.tab.b.len() {
+            self.acc.fill(0.0);
+            for (l, &a) in self.tab.a[i].iter().enumerate() {
+                axpy(&mut self.acc, a, &self.k[l * m..(l + 1) * m]);
             }
-            self.kq[i].copy_from_slice(&self.tv);
-            sys.accel(
-                state.t + self.tab.c[i] * h,
-                &self.tq,
-                &self.tv,
-                &mut self.kv[i],
-            )?;
-            stats.evaluations += 1;
+            for ((yt, y0), s) in self.yt.iter_mut().zip(&self.y0).zip(&self.acc) {
+                *yt = y0 + h * s;
+            }
+            self.eval(sys, t + self.tab.c[i] * h, i, stats)?;
         }
         Ok(())
     }
 
     /// RMS norm of the embedded error estimate of the step of size `h` just staged, scaled by
     /// the larger of the old and the new point.
-    fn error_norm(&self, state: &State, h: f64) -> f64 {
-        let n = state.q.len();
-        let s = self.tab.b.len();
+    fn error_norm(&mut self, h: f64) -> f64 {
+        let m = self.y0.len();
+        self.acc.fill(0.0);
+        for (i, &e) in self.tab.e.iter().enumerate() {
+            axpy(&mut self.acc, e, &self.k[i * m..(i + 1) * m]);
+        }
+        let n = m / 2;
         let mut sum = 0.0;
         for j in 0..n {
-            let (mut eq, mut ev) = (0.0, 0.0);
-            for i in 0..s {
-                eq += self.tab.e[i] * self.kq[i][j];
-                ev += self.tab.e[i] * self.kv[i][j];
-            }
-            let sq = self.atol + self.rtol * state.q[j].abs().max(self.tq[j].abs());
-            let sv = self.atol + self.rtol * state.v[j].abs().max(self.tv[j].abs());
-            sum += (h * eq / sq).powi(2) + (h * ev / sv).powi(2);
+            let sq = self.atol + self.rtol * self.y0[j].abs().max(self.yt[j].abs());
+            let sv = self.atol + self.rtol * self.y0[n + j].abs().max(self.yt[n + j].abs());
+            sum += (h * self.acc[j] / sq).powi(2) + (h * self.acc[n + j] / sv).powi(2);
         }
-        (sum / (2 * n).max(1) as f64).sqrt()
+        (sum / m.max(1) as f64).sqrt()
     }
 
-    /// Accept the staged step: the new point at `t_new`, the next proposal and the derivative
-    /// there (first same as last).
-    fn commit(&self, state: &mut State, t_new: f64, h_next: f64) {
+    /// Accept the staged step: the new point at `t_new`, the next proposal, the controller's
+    /// memory and the derivative there (first same as last).
+    fn commit(&self, state: &mut State, t_new: f64, h_next: f64, err: f64) {
         let n = state.q.len();
-        let s = self.tab.b.len();
-        state.q.copy_from_slice(&self.tq);
-        state.v.copy_from_slice(&self.tv);
+        state.q.copy_from_slice(&self.yt[..n]);
+        state.v.copy_from_slice(&self.yt[n..]);
         state.t = t_new;
-        let a_new = &self.kv[s - 1];
+        let a_new = &self.row(self.tab.b.len() - 1)[n..];
         match &mut state.history {
             History::Adaptive {
                 h: hh,
                 fsal: Some(a),
+                err_old,
             } if a.len() == n => {
                 *hh = h_next;
+                *err_old = err;
                 a.copy_from_slice(a_new);
             }
             other => {
                 *other = History::Adaptive {
                     h: h_next,
-                    fsal: Some(a_new.clone()),
+                    fsal: Some(a_new.to_vec()),
+                    err_old: err,
                 }
             }
         }
@@ -256,7 +291,7 @@ impl Integrator for DormandPrince {
         let n = state.q.len();
         self.resize(n);
         let t = state.t;
-        let h_prop = self.start(sys, state, h_max, stats)?;
+        let (h_prop, err_old) = self.start(sys, state, h_max, stats)?;
         let h_min = smallest_step(self.h_min, t);
         let mut h = h_prop.min(h_max);
         let mut rejected = false;
@@ -264,8 +299,8 @@ impl Integrator for DormandPrince {
             if h < h_min && h < h_max {
                 return Err(IntegratorError::StepTooSmall { t, h_min });
             }
-            self.stages(sys, state, h, stats)?;
-            let err = self.error_norm(state, h);
+            self.stages(sys, t, h, stats)?;
+            let err = self.error_norm(h);
             if !err.is_finite() {
                 // A stage blew up: shrink hard and retry.
                 stats.rejected += 1;
@@ -273,35 +308,41 @@ impl Integrator for DormandPrince {
                 h *= FAC_MIN;
                 continue;
             }
-            let fac = if err == 0.0 {
-                FAC_MAX
-            } else {
-                SAFETY * err.powf(-0.2)
-            };
+            // dopri5.f: fac11 = err^expo1, fac = fac11 / facold^beta, h_new = h / fac with
+            // fac / safe in [1 / FAC_MAX, 1 / FAC_MIN].
+            let fac11 = err.powf(EXPO1);
             if err <= 1.0 {
-                let h_next = next_step(h, fac, rejected, h_max, h_prop);
-                self.commit(state, t + h, h_next);
+                let fac = (fac11 / err_old.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                let mut h_next = h / fac;
+                if rejected {
+                    h_next = h_next.min(h);
+                }
+                // A step cut by h_max (an event, the horizon), not by the error, keeps the
+                // earlier proposal and the controller's memory: its error says nothing about
+                // the step the controller chose.
+                let cut = h >= h_max && h_prop > h;
+                let err_next = if cut && !rejected {
+                    h_next = h_next.max(h_prop);
+                    err_old
+                } else {
+                    err.max(1e-4)
+                };
+                self.commit(state, t + h, h_next, err_next);
                 stats.steps += 1;
                 return Ok(h);
             }
             stats.rejected += 1;
             rejected = true;
-            h *= fac.clamp(FAC_MIN, 1.0);
+            h /= (fac11 / SAFETY).min(1.0 / FAC_MIN);
         }
     }
-}
 
-/// Step-size control after an accepted step of size `h` with controller factor `fac`.
-fn next_step(h: f64, fac: f64, rejected: bool, h_max: f64, h_prop: f64) -> f64 {
-    let mut fac = fac.clamp(FAC_MIN, FAC_MAX);
-    if rejected {
-        fac = fac.min(1.0);
+    fn restart_at_event(
+        &mut self,
+        sys: &mut dyn Dynamics,
+        state: &mut State,
+        stats: &mut Stats,
+    ) -> Result<(), IntegratorError> {
+        adaptive_restart_at_event(sys, state, stats)
     }
-    let mut h_next = h * fac;
-    if h >= h_max && !rejected && h_prop > h {
-        // The step was cut by h_max (an event, a communication point), not by the
-        // error: keep the earlier proposal.
-        h_next = h_next.max(h_prop);
-    }
-    h_next
 }

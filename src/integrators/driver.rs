@@ -8,7 +8,7 @@
 //! A target within [`LANDING_SLACK`] of a whole step is landed on exactly (an output grid that
 //! the step divides gives the same steps as before dense output existed).
 
-use super::{Dynamics, Integrator, State, Stats};
+use super::{Dense, Dynamics, History, Integrator, State, Stats};
 use crate::error::IntegratorError;
 
 /// Settings of one `advance` call.
@@ -40,7 +40,8 @@ impl StepControl {
 pub const LANDING_SLACK: f64 = 1e-6;
 
 /// The time loop's scratch: the acceleration at the end of the last step (the start of the
-/// next one's continuous extension) and the state before the step.
+/// next one's continuous extension), what a step changes in the state (to roll back a step that
+/// fails after the method accepted it), and the new step's continuous extension.
 #[derive(Debug, Clone, Default)]
 struct Scratch {
     a0: Vec<f64>,
@@ -48,7 +49,33 @@ struct Scratch {
     /// `a0` is the acceleration at the current state, bitwise what an evaluation there gives
     /// (so that a restored run, which evaluates it, builds the same extension).
     a0_valid: bool,
-    prev: State,
+    /// The state at the start of the step: time, q, v and the method history (a step writes
+    /// only these; `State::dense` changes only by the swap with `dense` below).
+    t0: f64,
+    q0: Vec<f64>,
+    v0: Vec<f64>,
+    history0: History,
+    /// The new step's extension, swapped into the state once the step has succeeded (then it
+    /// holds the old one's storage for the next).
+    dense: Option<Dense>,
+}
+
+impl Scratch {
+    /// Keep what the step about to be taken from `state` may change.
+    fn save(&mut self, state: &State) {
+        self.t0 = state.t;
+        self.q0.clone_from(&state.q);
+        self.v0.clone_from(&state.v);
+        self.history0.clone_from(&state.history);
+    }
+
+    /// Back to the saved start of the step.
+    fn roll_back(&self, state: &mut State) {
+        state.t = self.t0;
+        state.q.clone_from(&self.q0);
+        state.v.clone_from(&self.v0);
+        state.history.clone_from(&self.history0);
+    }
 }
 
 /// Advance `state` from `state.t` to `t_end` (see [`Driver::advance_observed`]), with fresh
@@ -155,13 +182,13 @@ impl Driver {
             };
             let on_event = next_event == Some(target);
             sys.approach(if on_event { Some(target) } else { None });
-            s.prev.clone_from(state);
+            s.save(state);
             let taken = integ.step(sys, state, h_max, stats);
             let r = taken.and_then(|taken| {
-                if state.t <= s.prev.t {
+                if state.t <= s.t0 {
                     // The step is below the resolution of t: time would never advance.
                     return Err(IntegratorError::StepTooSmall {
-                        t: s.prev.t,
+                        t: s.t0,
                         h_min: h_max,
                     });
                 }
@@ -169,24 +196,28 @@ impl Driver {
                     state.t = target; // land exactly, no drift
                 }
                 check_finite(sys, state, ctl, taken)?;
-                end_dense(sys, integ, s, state, on_event, state.t > t_end, stats)?;
-                observer.accepted(sys, state)
+                let built = end_dense(sys, integ, s, state, on_event, state.t > t_end, stats)?;
+                observer.accepted(sys, state)?;
+                if built {
+                    std::mem::swap(&mut state.dense, &mut s.dense);
+                }
+                Ok(())
             });
             if let Err(e) = r {
-                state.clone_from(&s.prev);
+                s.roll_back(state);
                 sys.approach(None);
                 s.a0_valid = false;
                 return Err(e);
             }
             if on_event && state.t == target {
-                integ.restart(state);
+                sys.approach(None); // the right limit, from the next evaluation
+                s.a0_valid = false;
                 stats.restarts += 1;
-                sys.approach(None);
-                s.a0_valid = false; // the right limit, from the next evaluation
                 ev += 1;
                 while events.get(ev).is_some_and(|&e| e <= state.t) {
                     ev += 1;
                 }
+                integ.restart_at_event(sys, state, stats)?;
             }
         }
         sys.approach(None);
@@ -194,76 +225,76 @@ impl Driver {
     }
 }
 
-/// The acceleration at `state` into `a`: from the history, or one evaluation.
+/// The acceleration at `(t, q, v)` with method history `history` into `a`: from the history, or
+/// one evaluation.
 fn accel_at<D: Dynamics>(
     sys: &mut D,
-    state: &State,
+    (t, q, v, history): (f64, &[f64], &[f64], &History),
     a: &mut Vec<f64>,
     stats: &mut Stats,
 ) -> Result<(), IntegratorError> {
-    let n = state.q.len();
+    let n = q.len();
     a.resize(n, 0.0);
-    match state.history.accel(n) {
+    match history.accel(n) {
         Some(h) => a.copy_from_slice(h),
         None => {
-            sys.accel(state.t, &state.q, &state.v, a)?;
+            sys.accel(t, q, v, a)?;
             stats.evaluations += 1;
         }
     }
     Ok(())
 }
 
-/// After a step from `s.prev` to `state`: the end-point acceleration carried for the next
-/// step's Hermite (methods without their own extension: from the history, or one evaluation
-/// that the next step's first stage finds in the acceleration memo), and, for a step that
-/// passed the target (`passed`), its continuous extension: the method's own, or the quintic
-/// Hermite from (q, v, a) at both ends (the start's as the right limit there).
+/// After a step from `s`'s saved start to `state`: the end-point acceleration carried for the
+/// next step's Hermite (methods without their own extension: from the history, or one
+/// evaluation that the next step's first stage finds in the acceleration memo), and, for a step
+/// that passed the target (`passed`), its continuous extension into `s.dense`: the method's own,
+/// or the quintic Hermite from (q, v, a) at both ends (the start's as the right limit there).
+/// Returns whether it built one.
 fn end_dense<D: Dynamics>(
     sys: &mut D,
     integ: &mut dyn Integrator,
     s: &mut Scratch,
-    state: &mut State,
+    state: &State,
     on_event: bool,
     passed: bool,
     stats: &mut Stats,
-) -> Result<(), IntegratorError> {
+) -> Result<bool, IntegratorError> {
     let own = integ.has_dense_output();
     if own && !passed {
         s.a0_valid = false;
-        return Ok(());
+        return Ok(false);
     }
-    let mut dense = state.dense.take().unwrap_or_default();
-    let r = (|| {
-        if own && integ.dense_output(sys, &s.prev, state, &mut dense, stats)? {
-            s.a0_valid = false;
-            return Ok(());
+    let dense = s.dense.get_or_insert_with(Dense::default);
+    if own && integ.dense_output(sys, s.t0, state, dense, stats)? {
+        s.a0_valid = false;
+        return Ok(true);
+    }
+    if passed && !s.a0_valid {
+        if on_event {
+            sys.approach(None);
         }
-        if passed && !s.a0_valid {
-            if on_event {
-                sys.approach(None);
-            }
-            let r = accel_at(sys, &s.prev, &mut s.a0, stats);
-            if on_event {
-                sys.approach(Some(state.t));
-            }
-            r?;
+        let start = (s.t0, &s.q0[..], &s.v0[..], &s.history0);
+        let r = accel_at(sys, start, &mut s.a0, stats);
+        if on_event {
+            sys.approach(Some(state.t));
         }
-        accel_at(sys, state, &mut s.a1, stats)?;
-        if passed {
-            let (p, n) = (&s.prev, state.q.len());
-            dense.set_hermite(
-                p.t,
-                state.t,
-                (&p.q, &p.v, &s.a0[..n]),
-                (&state.q, &state.v, &s.a1[..n]),
-            );
-        }
-        std::mem::swap(&mut s.a0, &mut s.a1);
-        s.a0_valid = true;
-        Ok(())
-    })();
-    state.dense = Some(dense);
-    r
+        r?;
+    }
+    let end = (state.t, &state.q[..], &state.v[..], &state.history);
+    accel_at(sys, end, &mut s.a1, stats)?;
+    if passed {
+        let n = state.q.len();
+        dense.set_hermite(
+            s.t0,
+            state.t,
+            (&s.q0, &s.v0, &s.a0[..n]),
+            (&state.q, &state.v, &s.a1[..n]),
+        );
+    }
+    std::mem::swap(&mut s.a0, &mut s.a1);
+    s.a0_valid = true;
+    Ok(passed)
 }
 
 fn check_finite(

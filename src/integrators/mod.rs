@@ -84,7 +84,14 @@ pub enum History {
     Accel { a: Vec<f64> },
     /// Adaptive step: the next proposed step and the first-same-as-last derivative (the
     /// acceleration `a` at the current state; the velocity half of `[v, a]` is `State::v`).
-    Adaptive { h: f64, fsal: Option<Vec<f64>> },
+    Adaptive {
+        h: f64,
+        fsal: Option<Vec<f64>>,
+        /// The error norm of the last accepted step that the controller chose (the memory of
+        /// the PI controller: Dormand-Prince 5(4); 1e-4 at a fresh start).
+        #[serde(default = "default_err_old")]
+        err_old: f64,
+    },
     /// Implicit structural methods (Newmark, trapezoid, generalized-alpha): the (algorithmic)
     /// acceleration at the current time and the Newton iteration matrix in use. The matrix is
     /// history, not scratch: modified Newton reuses it across steps, so a restored run must
@@ -93,6 +100,11 @@ pub enum History {
         a: Vec<f64>,
         jacobian: Option<IterationMatrix>,
     },
+}
+
+/// The PI controller's memory at a fresh start (Hairer's DOPRI5 `facold`).
+pub(crate) fn default_err_old() -> f64 {
+    1e-4
 }
 
 /// A Newton iteration matrix `J = dR/da_{n+1}` (column-major, `n x n`) and the step it was
@@ -165,9 +177,10 @@ impl Clone for History {
                 z: z.clone(),
             },
             History::Accel { a } => History::Accel { a: a.clone() },
-            History::Adaptive { h, fsal } => History::Adaptive {
+            History::Adaptive { h, fsal, err_old } => History::Adaptive {
                 h: *h,
                 fsal: fsal.clone(),
+                err_old: *err_old,
             },
             History::Implicit { a, jacobian } => History::Implicit {
                 a: a.clone(),
@@ -186,9 +199,17 @@ impl Clone for History {
                 z.clone_from(sz);
             }
             (History::Accel { a }, History::Accel { a: sa }) => a.clone_from(sa),
-            (History::Adaptive { h, fsal }, History::Adaptive { h: sh, fsal: sf }) => {
+            (
+                History::Adaptive { h, fsal, err_old },
+                History::Adaptive {
+                    h: sh,
+                    fsal: sf,
+                    err_old: se,
+                },
+            ) => {
                 *h = *sh;
                 fsal.clone_from(sf);
+                *err_old = *se;
             }
             (
                 History::Implicit { a, jacobian },
@@ -266,7 +287,7 @@ pub trait Integrator: Send + std::fmt::Debug {
     fn has_dense_output(&self) -> bool {
         false
     }
-    /// The method's own continuous extension of the step just taken from `prev` to `state`,
+    /// The method's own continuous extension of the step just taken from time `t0` to `state`,
     /// written into `dense` (see [`dense`]); `Ok(false)` when it has none for this step (the
     /// default; a multistep method's starting steps), and the driver builds the quintic Hermite
     /// from `(q, v, a)` at both ends. Called only for a step that passes a target time (where a
@@ -274,12 +295,12 @@ pub trait Integrator: Send + std::fmt::Debug {
     fn dense_output(
         &mut self,
         sys: &mut dyn Dynamics,
-        prev: &State,
+        t0: f64,
         state: &State,
         dense: &mut Dense,
         stats: &mut Stats,
     ) -> Result<bool, IntegratorError> {
-        let _ = (sys, prev, state, dense, stats);
+        let _ = (sys, t0, state, dense, stats);
         Ok(false)
     }
     /// Forget the history: called at known events (a support crossing, a table breakpoint), where
@@ -287,6 +308,44 @@ pub trait Integrator: Send + std::fmt::Debug {
     fn restart(&mut self, state: &mut State) {
         state.history = History::None;
     }
+    /// Restart at a known event that the step just taken landed on; `sys` already gives the
+    /// right limits there. By default [`Integrator::restart`]. An adaptive method keeps its
+    /// step proposal and controller memory (the solution is smooth again after the event: a
+    /// fresh starting-step estimate would cost an evaluation and steps to grow back) and
+    /// replaces its first-same-as-last derivative, the left limit, by the right one.
+    fn restart_at_event(
+        &mut self,
+        sys: &mut dyn Dynamics,
+        state: &mut State,
+        stats: &mut Stats,
+    ) -> Result<(), IntegratorError> {
+        let _ = (sys, stats);
+        self.restart(state);
+        Ok(())
+    }
+}
+
+/// [`Integrator::restart_at_event`] of the adaptive methods: the history's first-same-as-last
+/// derivative re-evaluated in place (the right limit), the step proposal kept. Without one (no
+/// step taken yet), a full restart.
+pub(crate) fn adaptive_restart_at_event(
+    sys: &mut dyn Dynamics,
+    state: &mut State,
+    stats: &mut Stats,
+) -> Result<(), IntegratorError> {
+    let n = state.q.len();
+    if let History::Adaptive { fsal: Some(a), .. } = &mut state.history {
+        if a.len() == n {
+            let r = sys.accel(state.t, &state.q, &state.v, a);
+            stats.evaluations += 1;
+            if r.is_err() {
+                state.history = History::None;
+            }
+            return r;
+        }
+    }
+    state.history = History::None;
+    Ok(())
 }
 
 /// Integrator choice and parameters (`options.integrator` in the model file).

@@ -225,7 +225,7 @@ impl Integrator for Nordsieck {
     fn dense_output(
         &mut self,
         _: &mut dyn Dynamics,
-        prev: &State,
+        t0: f64,
         state: &State,
         dense: &mut Dense,
         _: &mut Stats,
@@ -235,7 +235,7 @@ impl Integrator for Nordsieck {
         };
         let n = state.q.len();
         let k = z.len() - 1;
-        dense.t0 = prev.t;
+        dense.t0 = t0;
         dense.t1 = state.t;
         dense.form = super::dense::Form::Power;
         dense.reshape(k, n);
