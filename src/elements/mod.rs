@@ -151,6 +151,12 @@ pub trait Element: Send + Sync + std::fmt::Debug {
         _out: &mut Vec<(f64, f64)>,
     ) {
     }
+    /// Whether the values (not the rates) of [`Element::channel_values`] read `Y''`. When no
+    /// recorded channel's does, a sample needs no acceleration solve (`Y''` is then not the
+    /// real one). The safe default: yes.
+    fn channel_values_read_accel(&self) -> bool {
+        true
+    }
     /// Known event times of the element itself (breakpoints of time tables).
     fn events(&self, _t_end: f64) -> Vec<f64> {
         Vec::new()

@@ -111,6 +111,10 @@ impl Element for Spring {
         let desc = format!("tension (moment) in {}", self.conn.name);
         self.conn.channels(desc, Some(Motion::Deflection))
     }
+    /// The force and the extension read `Y''` only for their rates.
+    fn channel_values_read_accel(&self) -> bool {
+        false
+    }
     fn channel_values(
         &self,
         _ctx: &EvalCtx,

@@ -231,6 +231,15 @@ fn origin(sys: &System, src: Source, channel: &str) -> (String, String) {
     }
 }
 
+/// Whether any element channel among `channels` reads `Y''` for its value
+/// ([`crate::elements::Element::channel_values_read_accel`]).
+fn values_read_accel(sys: &System, channels: &[Channel]) -> bool {
+    channels.iter().any(|c| match c.source {
+        Source::Element { elem, .. } => sys.elements()[elem].channel_values_read_accel(),
+        _ => false,
+    })
+}
+
 /// Everything the channels are computed from at one state.
 struct Point {
     y: Vec<f64>,
@@ -382,6 +391,31 @@ pub fn observe_values(
     v: &[f64],
     eps: f64,
 ) -> Result<Vec<f64>, IntegratorError> {
+    let mut scratch = Scratch::default();
+    observe_values_in(sys, meters, channels, (t, q, v), eps, &mut scratch)
+}
+
+/// The working vectors of [`observe_values_in`], kept between samples (no allocation for them
+/// once warmed up).
+#[derive(Debug, Clone, Default)]
+pub struct Scratch {
+    a: Vec<f64>,
+    y: Vec<f64>,
+    yd: Vec<f64>,
+    ydd: Vec<f64>,
+    done: Vec<bool>,
+    elem: Vec<Vec<(f64, f64)>>,
+}
+
+/// [`observe_values`] with its working vectors in `scratch`.
+pub fn observe_values_in(
+    sys: &mut System,
+    meters: &Meters,
+    channels: &[Channel],
+    (t, q, v): (f64, &[f64], &[f64]),
+    eps: f64,
+    scratch: &mut Scratch,
+) -> Result<Vec<f64>, IntegratorError> {
     if channels.is_empty() {
         return Ok(Vec::new());
     }
@@ -394,14 +428,23 @@ pub fn observe_values(
             .map(|x| x.0)
             .collect());
     }
-    let out: Vec<f64> = if channels
+    let only_dofs = channels
         .iter()
-        .all(|c| !matches!(c.source, Source::Element { .. }))
-    {
+        .all(|c| !matches!(c.source, Source::Element { .. }));
+    let out: Vec<f64> = if only_dofs || !values_read_accel(sys, channels) {
         // DOF, probe and meter channels: expand only the DOFs asked for, and solve for the
         // accelerations only when one is asked for (a displacement needs none; the zeros
         // stand in for `a` where it is not read). Bit for bit what the full expansion gives.
-        let mut a = vec![0.0; q.len()];
+        let Scratch {
+            a,
+            y,
+            yd,
+            ydd,
+            done,
+            elem,
+        } = scratch;
+        a.clear();
+        a.resize(q.len(), 0.0);
         let need_a = channels.iter().any(|c| {
             matches!(
                 c.source,
@@ -409,20 +452,48 @@ pub fn observe_values(
             )
         });
         if need_a {
-            sys.accel(t, q, v, &mut a)?;
+            sys.accel(t, q, v, a)?;
+        }
+        // The elements read: their DOFs' rows only (`y`, `y'`; their values read no `Y''`),
+        // each row as the full expansion gives it, bit for bit.
+        if !only_dofs {
+            let (nfull, ne) = (sys.dofs().len(), sys.elements().len());
+            for x in [&mut *y, &mut *yd, &mut *ydd] {
+                x.resize(nfull, 0.0);
+            }
+            done.clear();
+            done.resize(ne, false);
+            elem.resize_with(ne, Vec::new);
+            for c in channels {
+                if let Source::Element { elem: e, .. } = c.source {
+                    if !done[e] {
+                        done[e] = true;
+                        for i in sys.elements()[e].dofs() {
+                            [y[i], yd[i], _] = sys.dof_state(t, q, v, a, i)?;
+                        }
+                    }
+                }
+            }
+            let ctx = sys.ctx(t);
+            for (e, el) in sys.elements().iter().enumerate() {
+                if done[e] {
+                    elem[e].clear();
+                    el.channel_values(&ctx, y, yd, ydd, &mut elem[e]);
+                }
+            }
         }
         let mut out = Vec::with_capacity(channels.len());
         for c in channels {
             out.push(match c.source {
                 Source::Dof { dof, order } => {
-                    sys.dof_state(t, q, v, &a, dof)?[order.min(2) as usize]
+                    sys.dof_state(t, q, v, a, dof)?[order.min(2) as usize]
                 }
                 Source::Probe { probe, order } => {
                     let pr = &sys.structure().probes()[probe];
-                    sys.line_point(pr.line, pr.x, q, v, &a)[order.min(2) as usize]
+                    sys.line_point(pr.line, pr.x, q, v, a)[order.min(2) as usize]
                 }
                 Source::Meter { meter, what } => meters.value(meter, what).0,
-                Source::Element { .. } => f64::NAN, // not on this path
+                Source::Element { elem: e, k } => elem[e].get(k).map_or(f64::NAN, |x| x.0),
             });
         }
         out

@@ -36,6 +36,11 @@ pub struct Recorder {
     channels: Vec<Channel>,
     fmi: Vec<Channel>,
     meters: Meters,
+    /// Sampling's working space: the state read from a continuous extension, and
+    /// [`super::Scratch`].
+    q: Vec<f64>,
+    v: Vec<f64>,
+    scratch: super::Scratch,
 }
 
 impl Recorder {
@@ -45,6 +50,7 @@ impl Recorder {
             channels,
             fmi,
             meters,
+            ..Default::default()
         }
     }
 
@@ -85,22 +91,28 @@ impl Recorder {
     /// each computed from no more than it needs (an acceleration only for acceleration
     /// channels and element channels).
     pub fn sample_values(
-        &self,
+        &mut self,
         sys: &mut System,
         set: Set,
         t: f64,
         at: At<'_>,
         eps: f64,
     ) -> Result<Vec<f64>, IntegratorError> {
-        let chans = self.channels(set);
-        match at.dense {
+        let chans = match set {
+            Set::Recorded => &self.channels,
+            Set::Fmi => &self.fmi,
+        };
+        let (q, v) = match at.dense {
             Some(d) => {
-                let (mut q, mut v) = (at.q.to_vec(), at.v.to_vec());
-                d.eval(t, &mut q, &mut v);
-                super::observe_values(sys, &self.meters, chans, t, &q, &v, eps)
+                self.q.resize(at.q.len(), 0.0);
+                self.v.resize(at.v.len(), 0.0);
+                d.eval(t, &mut self.q, &mut self.v);
+                (&self.q[..], &self.v[..])
             }
-            None => super::observe_values(sys, &self.meters, chans, t, at.q, at.v, eps),
-        }
+            None => (at.q, at.v),
+        };
+        let s = &mut self.scratch;
+        super::observe_values_in(sys, &self.meters, chans, (t, q, v), eps, s)
     }
 
     /// Start the meters at the initial state.
