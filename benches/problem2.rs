@@ -459,7 +459,7 @@ fn print_rows(rows: &[Row]) {
     }
 }
 
-/// `--once METHOD_JSON STEP T_END`: one run of the time loop, for the interleaved timing and
+/// `--once METHOD_JSON STEP T_END [--reference REF.csv]`: one run of the time loop, for the interleaved timing and
 /// the instruction counts of scripts/bench (tests/reference/compare.py): its wall time and
 /// counters, nothing else.
 fn once(args: &[String]) -> BenchResult<()> {
@@ -469,11 +469,26 @@ fn once(args: &[String]) -> BenchResult<()> {
     let method: Value = serde_json::from_str(method)?;
     let (step, t_end): (f64, f64) = (step.parse()?, t_end.parse()?);
     let r = run_model(&method, step, t_end)?;
+    // `--reference REF.csv`: also the criterion's error (development aid, not timed).
+    if let Some(path) = flag_value(args, "--reference") {
+        let reference = Reference::from_csv(&path, r.ch[0].len())?;
+        let e = reference.errors(&r.ch);
+        let (k, worst) = e
+            .iter()
+            .enumerate()
+            .fold((0, 0.0), |b, (k, &x)| if x > b.1 { (k, x) } else { b });
+        println!(
+            "RESULT once_error max_rel={worst:e} channel={}",
+            CHANNELS[k]
+        );
+    }
     println!(
-        "RESULT once wall_per_sim_s={:e} evals={} steps={} body_z_end={:e}",
+        "RESULT once wall_per_sim_s={:e} evals={} steps={} rejected={} restarts={} body_z_end={:e}",
         r.wall / t_end,
         r.stats.evaluations,
         r.stats.steps,
+        r.stats.rejected,
+        r.stats.restarts,
         r.ch[0].last().copied().unwrap_or(f64::NAN)
     );
     Ok(())

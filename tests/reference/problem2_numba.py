@@ -3,10 +3,11 @@
 The same physics as problem2.py (whose Model supplies the matrices, so the two cannot drift
 apart), with the right-hand side jitted: one sin/cos pair per contact and the higher modes by the
 Chebyshev recurrence sin((n+1)x) = 2 cos(x) sin(nx) - sin((n-1)x); and two jitted integrators that
-restart at the support crossings and land on every output point: classical RK4 at a fixed step,
+restart at the support crossings: classical RK4 at a fixed step, landing on every output point,
 and Dormand-Prince 5(4) with the step control of guideway's dormand_prince (FSAL, RMS error norm
-scaled by atol + rtol max(|y0|, |y1|), safety 0.9, factors 0.2 .. 5, the proposal kept across a
-step cut by an output point or a crossing).
+scaled by atol + rtol max(|y0|, |y1|), dopri5.f's PI controller with beta = 0.07, safety 0.9,
+factors 0.2 .. 10, the proposal kept across a crossing), stepping to the crossings only and
+reading the output points from each step's quintic Hermite (dense output, as guideway does).
 
     run(method="dp5", rtol=1e-8, h=5e-4, t_end=3.0, dt_out=1e-3) -> (t, {channel: array}, stats)
 
@@ -26,6 +27,8 @@ import problem2 as p2
 
 N_MODES = p2.Params().n_modes
 N_VEH = p2.N_VEH
+# The PI controller's weight of the last error (guideway's dormand_prince: dopri5.f's beta).
+BETA = 0.07
 
 
 def _arrays(params):
@@ -115,6 +118,32 @@ def _rhs(t, y, span, on, mp, dy, f, w, phi):
 
 
 @numba.njit(cache=True)
+def _hermite(th, h, y0, f0, y1, f1, out):
+    """The quintic Hermite of q through (q, v, a) at both ends of a step of length h, and its
+    derivative for v (y = [q; v], f = y' = [v; a]), at theta in [0, 1]."""
+    nd = y0.shape[0] // 2
+    t2 = th * th
+    t3 = t2 * th
+    t4 = t3 * th
+    t5 = t4 * th
+    h0 = 1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5
+    h1 = th - 6.0 * t3 + 8.0 * t4 - 3.0 * t5
+    h2 = 0.5 * (t2 - 3.0 * t3 + 3.0 * t4 - t5)
+    h4 = -4.0 * t3 + 7.0 * t4 - 3.0 * t5
+    h5 = 0.5 * (t3 - 2.0 * t4 + t5)
+    d0 = -30.0 * t2 + 60.0 * t3 - 30.0 * t4
+    d1 = 1.0 - 18.0 * t2 + 32.0 * t3 - 15.0 * t4
+    d2 = 0.5 * (2.0 * th - 9.0 * t2 + 12.0 * t3 - 5.0 * t4)
+    d4 = -12.0 * t2 + 28.0 * t3 - 15.0 * t4
+    d5 = 0.5 * (3.0 * t2 - 8.0 * t3 + 5.0 * t4)
+    for i in range(nd):
+        q0, v0, a0 = y0[i], y0[nd + i], f0[nd + i]
+        q1, v1, a1 = y1[i], y1[nd + i], f1[nd + i]
+        out[i] = q0 + (1.0 - h0) * (q1 - q0) + h * (h1 * v0 + h4 * v1) + h * h * (h2 * a0 + h5 * a1)
+        out[nd + i] = d0 * (q0 - q1) / h + d1 * v0 + d4 * v1 + h * (d2 * a0 + d5 * a1)
+
+
+@numba.njit(cache=True)
 def _integrate(method, y, breaks, spans, ons, grid, h_fix, rtol, atol, mp, out, counts):
     """Integrate over [breaks[0], breaks[-1]] piece by piece; out[k] = [body.z, body.ry, w x4,
     F x4] at grid[k]. method 0 = rk4 at step h_fix, 1 = dp5 (h_fix: first step)."""
@@ -137,9 +166,11 @@ def _integrate(method, y, breaks, spans, ons, grid, h_fix, rtol, atol, mp, out, 
     b = a[6]
     e = np.array([35 / 384 - 5179 / 57600, 0.0, 500 / 1113 - 7571 / 16695, 125 / 192 - 393 / 640,
                   -2187 / 6784 + 92097 / 339200, 11 / 84 - 187 / 2100, -1 / 40])
+    ys = np.empty(n2)
     t = breaks[0]
     g_i = 0
     h_prop = h_fix
+    err_old = 1e-4
     for piece in range(breaks.shape[0] - 1):
         span = spans[piece]
         on = ons[piece]
@@ -158,11 +189,11 @@ def _integrate(method, y, breaks, spans, ons, grid, h_fix, rtol, atol, mp, out, 
                 g_i += 1
             if t >= tb:
                 break
-            t_stop = tb
-            if g_i < grid.shape[0] and grid[g_i] < tb:
-                t_stop = grid[g_i]
-            remaining = t_stop - t
             if method == 0:
+                t_stop = tb
+                if g_i < grid.shape[0] and grid[g_i] < tb:
+                    t_stop = grid[g_i]
+                remaining = t_stop - t
                 h = h_fix
                 if remaining <= h * (1.0 + 1e-6):
                     h = remaining
@@ -178,6 +209,9 @@ def _integrate(method, y, breaks, spans, ons, grid, h_fix, rtol, atol, mp, out, 
                 t = t_stop if h == remaining else t + h
                 counts[1] += 1
             else:
+                # Steps go to the crossings only; the output points between are read from the
+                # step's quintic Hermite (q, v, a at both ends), as guideway's driver does.
+                remaining = tb - t
                 if not have_f0:
                     _rhs(t, y, span, on, mp, k[0], f, w, phi)
                     counts[0] += 1
@@ -201,24 +235,38 @@ def _integrate(method, y, breaks, spans, ons, grid, h_fix, rtol, atol, mp, out, 
                         sc = atol + rtol * max(abs(y[i]), abs(yt[i]))
                         err += (h * ei / sc) ** 2
                     err = np.sqrt(err / n2)
-                    fac = 5.0 if err == 0.0 else 0.9 * err ** -0.2
+                    # guideway's dormand_prince: dopri5.f's PI controller, beta = BETA.
+                    fac11 = err ** (0.2 - 0.75 * BETA)
                     if err <= 1.0:
-                        fac = min(5.0, max(0.2, fac))
+                        fac = min(1.0 / 0.2, max(1.0 / 10.0, fac11 / err_old ** BETA / 0.9))
+                        h_next = h / fac
                         if rejected:
-                            fac = min(fac, 1.0)
-                        h_next = h * fac
+                            h_next = min(h_next, h)
                         if h >= remaining and not rejected and h_prop > h:
-                            h_next = max(h_next, h_prop)  # cut by an output point: keep the proposal
+                            h_next = max(h_next, h_prop)  # cut by a crossing: keep the proposal
+                        else:
+                            err_old = max(err, 1e-4)
                         h_prop = h_next
+                        t1 = tb if h >= remaining else t + h
+                        while g_i < grid.shape[0] and grid[g_i] < t1 - 1e-12 * (1.0 + abs(t1)):
+                            th = (grid[g_i] - t) / (t1 - t)
+                            _hermite(th, t1 - t, y, k[0], yt, k[6], ys)
+                            _tires(grid[g_i], ys, span, on, mp, f, w, phi)
+                            out[g_i, 0] = ys[0]
+                            out[g_i, 1] = ys[2]
+                            for c in range(4):
+                                out[g_i, 2 + c] = w[c]
+                                out[g_i, 6 + c] = f[c]
+                            g_i += 1
                         for i in range(n2):
                             y[i] = yt[i]
                             k[0, i] = k[6, i]
-                        t = t_stop if h >= remaining else t + h
+                        t = t1
                         counts[1] += 1
                         break
                     counts[2] += 1
                     rejected = True
-                    h *= min(1.0, max(0.2, fac))
+                    h /= min(1.0 / 0.2, fac11 / 0.9)
         t = tb
     return g_i
 

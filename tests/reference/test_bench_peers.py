@@ -82,3 +82,17 @@ def test_numba_sees_the_tires():
     assert ch["front_left_tire.force"][0] == pytest.approx(static[0], rel=1e-12)
     assert ch["rear_right_tire.force"][0] == pytest.approx(static[3], rel=1e-12)
     assert np.ptp(ch["front_left_tire.force"]) > 1.0
+
+
+def test_numba_dp5_steps_are_not_capped_by_the_output_grid(reference):
+    """The numba DP5 has dense output (issue 13: the peer the issue describes): it steps to the
+    support crossings only, so a ten times finer output grid costs no evaluation more, and the
+    points the two grids share agree to the interpolant's accuracy (well inside the criterion)."""
+    _, ref = reference
+    _, coarse, st1 = nb.run("dp5", rtol=1e-5, t_end=T_END, dt_out=1e-3)
+    _, fine, st2 = nb.run("dp5", rtol=1e-5, t_end=T_END, dt_out=1e-4)
+    assert st1["nfev"] == st2["nfev"], (st1, st2)
+    assert st1["steps"] < T_END / 1e-3, st1  # fewer steps than output points
+    for name in coarse:
+        a, b = coarse[name], fine[name][::10]
+        assert np.max(np.abs(a - b)) <= 1e-7 * np.ptp(ref[name]), name
