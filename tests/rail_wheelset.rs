@@ -467,3 +467,50 @@ fn a_wheel_climbs_the_flange_above_nadals_limit_and_not_below() {
         "Y/Q at climbing {yq_max} vs Nadal {nadal}"
     );
 }
+
+/// A free wheelset (y, z, rx, rz and the spin ry, no springs) on Hertz contact with Kalker's
+/// creep: the static start sinks it by Hertz's closed form. With the rail's transverse radius
+/// equal to the wheel's rolling radius the two curvature sums are equal, a circular contact of
+/// a sphere of radius R = r0 on a plane: Q = C_H δ^1.5 with C_H = (4/3) E* √R and
+/// E* = E / (2 (1 - ν²)) (Johnson, Contact Mechanics, 1985, eq. 4.22), Q = m g / 2 per wheel.
+/// On main the solve failed: at the unloaded start Kalker's coefficients are zero, and the spin
+/// angle never has stiffness (a singular Jacobian).
+#[test]
+fn static_start_sinks_a_wheelset_by_hertz_closed_form() {
+    let (m, r0, e, nu): (f64, f64, f64, f64) = (1250.0, 0.45, 2.1e11, 0.28);
+    for ry in [false, true] {
+        let mut comps = vec!["y", "z", "rx", "rz"];
+        if ry {
+            comps.push("ry");
+        }
+        let model = json!({
+            "units": "SI",
+            "nodes": [{"name": "ws", "components": comps}],
+            "elements": [
+                {"type": "mass", "node": "ws", "mass": m, "inertia": [700.0, 100.0, 700.0]},
+                {"type": "wheelset", "name": "w", "node": "ws", "conicity": 0.1, "r0": r0, "l0": 0.75,
+                 "rail_radius": r0, "youngs_modulus": e, "poisson": nu}
+            ],
+            "options": {"integrator": {"method": "rk4"}, "step": 1.0e-4, "end_time": 0.01,
+                        "speed": 20.0, "gravity": true},
+            "initial": {"type": "static"},
+            "outputs": {"interval": 1.0e-3, "channels": ["ws.z", "ws.y", "w.left_n", "w.right_n"]}
+        });
+        let r = run(&model);
+        let es = e / (2.0 * (1.0 - nu * nu));
+        let q = m * 9.80665 / 2.0;
+        let delta = (q / (4.0 / 3.0 * es * r0.sqrt())).powf(2.0 / 3.0);
+        let z = col(&r, "ws.z")[0];
+        assert!(
+            (-z / delta - 1.0).abs() < 1e-9,
+            "spin DOF {ry}: z {z} vs Hertz -{delta}"
+        );
+        assert!((col(&r, "w.left_n")[0] / q - 1.0).abs() < 1e-9);
+        // And it stays there (the equilibrium is one of the dynamics too).
+        let drift = col(&r, "ws.z")
+            .iter()
+            .map(|v| (v - z).abs())
+            .fold(0.0, f64::max);
+        assert!(drift < 1e-6 * delta, "drift {drift}");
+    }
+}

@@ -61,7 +61,10 @@ fn solve_dense(sys: &mut System, t: f64) -> Result<Vec<f64>, IntegratorError> {
             }
         }
         let rhs = nalgebra::DVector::from_iterator(n, a.iter().map(|x| -x));
-        let dq = jac.lu().solve(&rhs).ok_or_else(|| singular(t))?;
+        let dq = match jac.clone().lu().solve(&rhs) {
+            Some(dq) => dq,
+            None => solve_without_free(jac, &rhs).ok_or_else(|| singular(t))?,
+        };
         let mut big = 0.0f64;
         for (qi, d) in q.iter_mut().zip(dq.iter()) {
             *qi += d;
@@ -77,6 +80,35 @@ fn solve_dense(sys: &mut System, t: f64) -> Result<Vec<f64>, IntegratorError> {
         return Ok(q);
     }
     Err(not_converged(&a, t))
+}
+
+/// The Newton step of a singular Jacobian whose singularity is only DOFs that nothing depends
+/// on here (an all-zero column: a wheelset's spin angle, or the creep DOFs of a wheelset at zero
+/// normal load in the first iteration from an unloaded start, where Kalker's coefficients are
+/// zero): those DOFs keep their value (step 0, their own rows dropped) and the rest is solved;
+/// None if that is still singular.
+fn solve_without_free(
+    jac: nalgebra::DMatrix<f64>,
+    rhs: &nalgebra::DVector<f64>,
+) -> Option<nalgebra::DVector<f64>> {
+    let n = rhs.len();
+    let keep: Vec<usize> = (0..n)
+        .filter(|&j| jac.column(j).iter().any(|x| *x != 0.0))
+        .collect();
+    if keep.len() == n || keep.is_empty() {
+        return None;
+    }
+    // Their own equations are dropped with them (a spin angle's moment balance is one that
+    // its angle cannot satisfy: the wheel's speed, not its angle, takes it).
+    let m = keep.len();
+    let sub = nalgebra::DMatrix::from_fn(m, m, |i, j| jac[(keep[i], keep[j])]);
+    let sub_rhs = nalgebra::DVector::from_fn(m, |i, _| rhs[keep[i]]);
+    let x = sub.lu().solve(&sub_rhs)?;
+    let mut dq = nalgebra::DVector::zeros(n);
+    for (k, &j) in keep.iter().enumerate() {
+        dq[j] = x[k];
+    }
+    Some(dq)
 }
 
 /// The Newton iteration of [`solve_dense`] with a banded Jacobian in the reverse Cuthill-McKee
