@@ -398,74 +398,125 @@ fn two_axle_bogie_curves_to_the_quasi_static_solution() {
     );
 }
 
-/// A wheelset with elastic (Hertz) normal contact and a flange at 70 degrees, held at a yaw
-/// angle of attack of 20 mrad (its lateral creep on the left flange saturated, pointing up the
-/// flange) and pushed to the left with `push` N.
+const FLANGE_DEG: f64 = 70.0;
+const MU: f64 = 0.3;
+const WS_MASS: f64 = 1250.0;
+
+/// A wheelset with elastic (Hertz) treads and a flange at 70 degrees, held by a stiff yaw spring
+/// at an angle of attack of +20 mrad (heading to the left: every contact's lateral creep
+/// saturates and points to the left, on the left flange up the flange), started in its static
+/// equilibrium (the creep alone already puts it on the left flange), then pushed to the left by
+/// a lateral force at the axle rising linearly to `push` over 1 s and held to 1.5 s.
 fn flange_model(push: f64) -> Value {
     json!({
         "units": "SI",
         "nodes": [{"name": "ws", "components": ["y", "z", "rx", "rz"]}],
         "elements": [
-            {"type": "mass", "node": "ws", "mass": 1250.0, "inertia": [700.0, 0.0, 700.0]},
+            {"type": "mass", "node": "ws", "mass": WS_MASS, "inertia": [700.0, 0.0, 700.0]},
             {"type": "wheelset", "name": "w", "node": "ws", "conicity": 0.05, "r0": 0.45, "l0": 0.75,
              "creep_coefficients": [1.0e7, 1.0e7, 0.0, 0.0], "spin_creep": false, "saturation": "she",
-             "friction": 0.3, "normal_damping": 2.0e5,
-             "flange": {"clearance": 0.005, "angle": 70f64.to_radians(), "stiffness": 5.0e7}},
-            {"type": "spring", "direction": "y", "k": 1.0, "preload": -push, "b": {"node": "ws"}},
-            {"type": "spring", "direction": "rz", "k": 1.0e8, "preload": -1.0e8 * 0.02, "b": {"node": "ws"}}
+             "friction": MU, "normal_damping": 2.0e5,
+             "flange": {"clearance": 0.005, "angle": FLANGE_DEG.to_radians(), "stiffness": 5.0e7}},
+            {"type": "spring", "direction": "y", "k": 1.0, "b": {"node": "ws"}},
+            {"type": "spring", "direction": "rz", "k": 1.0e8, "c": 1.0e5, "preload": -1.0e8 * 0.02,
+             "b": {"node": "ws"}}
         ],
-        "options": {"integrator": {"method": "rk4"}, "step": 5.0e-5, "end_time": 1.5, "speed": 20.0,
+        "forces": [{"node": "ws", "direction": "y",
+                    "history": {"type": "ramp", "value": push, "start": 0.0, "end": 1.0}}],
+        "options": {"integrator": {"method": "rk4"}, "step": 1.0e-4, "end_time": 1.5, "speed": 20.0,
                     "gravity": true},
-        "initial": {"type": "values"},
-        "outputs": {"interval": 1.0e-3, "channels": ["ws.y", "ws.z", "w.left_YQ", "w.left_n", "w.left_flange_n",
-                    "w.nadal", "w.left_Q"]}
+        "initial": {"type": "static"},
+        "outputs": {"interval": 1.0e-3, "channels": ["ws.y", "ws.z", "w.left_YQ", "w.left_n",
+                    "w.left_flange_n", "w.nadal", "w.left_Q", "w.right_Q"]}
     })
 }
 
 #[test]
-#[ignore = "unfinished (h-wheelset, 14:10 freeze): in the 'below' run the left wheel's Y/Q comes out -0.06, not the flange load expected; the loading set-up is not yet understood"]
 fn a_wheel_climbs_the_flange_above_nadals_limit_and_not_below() {
-    // Nadal (1908): a wheel on a flange at angle δ with friction μ climbs once
-    // Y/Q > (tan δ - μ)/(1 + μ tan δ), 1.342 for 70° and μ = 0.3.
-    let nadal = (70f64.to_radians().tan() - 0.3) / (1.0 + 0.3 * 70f64.to_radians().tan());
-    let weight = 1250.0 * 9.80665;
-    // Below: a push that loads the flange to Y/Q ~ 0.6 Nadal: the wheel stays down.
-    let r = run(&flange_model(0.3 * weight));
+    // Nadal (1908): a wheel on its flange at angle δ, with the friction up the flange saturated
+    // (a positive angle of attack), climbs once Y/Q > (tan δ - μ)/(1 + μ tan δ): 1.342 here.
+    let t = FLANGE_DEG.to_radians().tan();
+    let nadal = (t - MU) / (1.0 + MU * t);
+    let weight = WS_MASS * 9.80665;
+    // Below: pushed with 0.6 W. In quasi-static two-point contact the roll balance about the
+    // axle (every lateral contact force acts r0 below it, their sum -P) moves r0 P / (2 l0) of
+    // load to the left wheel, and the left wheel's Y is the push plus the right tread's
+    // saturated creep force μ Q_R (it pulls the axle to the left too):
+    //   Q_L = W/2 + r0 P/(2 l0),  Q_R = W/2 - r0 P/(2 l0),  Y_L/Q_L = (P + μ Q_R)/Q_L.
+    let push = 0.6 * weight;
+    let r = run(&flange_model(push));
     assert!((last(&r, "w.nadal") - nadal).abs() < 1e-12);
+    let shift = 0.45 * push / (2.0 * 0.75);
+    let (q_l, q_r) = (0.5 * weight + shift, 0.5 * weight - shift);
+    let want = (push + MU * q_r) / q_l;
     let yq = last(&r, "w.left_YQ");
-    assert!(yq > 0.2 && yq < nadal, "Y/Q {yq} vs Nadal {nadal}");
-    let z_low = last(&r, "ws.z");
+    assert!(yq < nadal, "Y/Q {yq} vs Nadal {nadal}");
+    assert!(
+        (yq / want - 1.0).abs() < 3e-3,
+        "Y/Q {yq} vs quasi-static {want}"
+    );
+    assert!((last(&r, "w.left_Q") / q_l - 1.0).abs() < 3e-3);
+    assert!((last(&r, "w.right_Q") / q_r - 1.0).abs() < 3e-3);
     assert!(
         last(&r, "w.left_flange_n") > 0.0 && last(&r, "w.left_n") > 0.0,
         "two-point contact"
     );
-    assert!(
-        z_low.abs() < 1e-3,
-        "the wheelset stays on its treads: z {z_low}"
+    // The wheelset stays on its treads through the hold: z is the Hertz sink (tens of μm).
+    let z_max = col(&r, "ws.z").iter().copied().fold(f64::MIN, f64::max);
+    assert!(z_max < 0.0, "the wheelset stays down: z up to {z_max}");
+    // Above: pushed toward 1.5 W. The left tread unloads as the flange takes the load, and
+    // lifts when the wheel's Y/Q reaches Nadal's limit; from there the wheel rides up the
+    // flange (z grows by centimetres and keeps growing).
+    let r = run(&flange_model(1.5 * weight));
+    let (time, z, n_tread, yq) = (
+        &r.time,
+        col(&r, "ws.z"),
+        col(&r, "w.left_n"),
+        col(&r, "w.left_YQ"),
     );
-    // Above: the tread unloads, the wheel rides up the flange (z grows by millimetres and keeps
-    // growing), and the Y/Q it reached on the way is Nadal's within the friction used.
-    let r = run(&flange_model(1.2 * weight));
-    let z = col(&r, "ws.z");
-    let n_tread = col(&r, "w.left_n");
-    assert!(
-        *z.last().unwrap() > 5e-3,
-        "climbed: z {}",
-        z.last().unwrap()
-    );
-    assert!(
-        n_tread.last().unwrap().abs() < 1e-9,
-        "the left tread lifted"
-    );
-    let yq_max = col(&r, "w.left_YQ")
+    let lift = n_tread
         .iter()
-        .copied()
-        .filter(|v| v.is_finite())
-        .fold(0.0, f64::max);
+        .position(|n| *n == 0.0)
+        .expect("the left tread lifts");
     assert!(
-        (yq_max / nadal - 1.0).abs() < 0.1,
-        "Y/Q at climbing {yq_max} vs Nadal {nadal}"
+        (yq[lift] / nadal - 1.0).abs() < 0.01,
+        "Y/Q at lift-off {} (t = {}) vs Nadal {nadal}",
+        yq[lift],
+        time[lift]
     );
+    assert!(yq[..lift].iter().all(|v| *v < yq[lift]), "Y/Q rises to it");
+    assert!(z[lift] < 0.0, "not climbing before: z {}", z[lift]);
+    let (z_end, z_before) = (*z.last().unwrap(), z[z.len() - 101]);
+    assert!(z_end > 0.01 && z_end > z_before, "climbed: z {z_end}");
+}
+
+/// Normal damping acts on the whole approach rate: a wheelset moving to the left into its
+/// flange at y' compresses the flange at (sin δf + λ cos δf) y' (the gap (c - y) sin δf closes
+/// and the rolling-contact roll λ y/l0 lifts the left wheel by λ y, seen at cos δf), so the
+/// flange force is k p + c_n (sin δf + λ cos δf) y' with p = λ y cos δf - (c - y) sin δf.
+/// (Before, only the wheel's own heave and roll rates were damped: a flange impact was not.)
+#[test]
+fn normal_damping_damps_the_flange_closing() {
+    let (lambda, clearance, k, c_n, y0, v0) = (0.05, 0.005, 5.0e7, 2.0e5, 0.0055, 0.1);
+    let delta: f64 = FLANGE_DEG.to_radians();
+    let model = json!({
+        "units": "SI",
+        "nodes": [{"name": "ws", "components": ["y", "z", "rx", "rz"]}],
+        "elements": [
+            {"type": "mass", "node": "ws", "mass": WS_MASS, "inertia": [700.0, 0.0, 700.0]},
+            {"type": "wheelset", "name": "w", "node": "ws", "conicity": lambda, "r0": 0.45, "l0": 0.75,
+             "creep_coefficients": [1.0e7, 1.0e7, 0.0, 0.0], "normal_damping": c_n,
+             "flange": {"clearance": clearance, "angle": delta, "stiffness": k}}
+        ],
+        "options": {"integrator": {"method": "rk4"}, "step": 1.0e-6, "end_time": 1.0e-5, "speed": 20.0},
+        "initial": {"type": "values", "displacements": {"ws.y": y0}, "velocities": {"ws.y": v0}},
+        "outputs": {"interval": 1.0e-5, "channels": ["w.left_flange_n"]}
+    });
+    let r = run(&model);
+    let p = lambda * y0 * delta.cos() - (clearance - y0) * delta.sin();
+    let want = k * p + c_n * (delta.sin() + lambda * delta.cos()) * v0;
+    let got = col(&r, "w.left_flange_n")[0];
+    assert!((got / want - 1.0).abs() < 1e-6, "{got} vs {want}");
 }
 
 /// A free wheelset (y, z, rx, rz and the spin ry, no springs) on Hertz contact with Kalker's

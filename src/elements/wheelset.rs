@@ -238,6 +238,22 @@ struct Eval {
     y_rel: f64,
 }
 
+/// One wheel on its rail: side s (+1 left), the wheelset's lateral velocity relative to that
+/// rail, and the rigid-contact rise and roll read at its displacement from it.
+#[derive(Debug, Clone, Copy)]
+struct Wheel {
+    s: f64,
+    yd: f64,
+    rise: f64,
+    roll: f64,
+}
+
+/// The rigid-contact part of a point's normal approach, `(rise ± lateral·roll) cos δ - gap`
+/// (`crate::rail`); the wheel's own z and rx subtract from it.
+fn approach(s: f64, cp: &ContactPoint, rise: f64, roll: f64) -> f64 {
+    (rise + s * cp.lateral * roll) * cp.angle.cos() - cp.gap
+}
+
 /// The wheelset's state relative to the track.
 #[derive(Debug, Clone, Copy)]
 struct Kin {
@@ -250,7 +266,10 @@ struct Kin {
     phid: f64,
     psid: f64,
     betad: f64,
+    /// Curvature of the track at the frame's origin (the frame turns at V κ0).
     kappa: f64,
+    /// Half the gauge variation under the wheelset and its rate (each rail is at ±g/2).
+    half_gauge: [f64; 2],
 }
 
 fn get(i: Option<usize>, v: &[f64]) -> f64 {
@@ -271,17 +290,24 @@ impl Wheelset {
             phid: get(d.rx, yd) - get(tx, yd),
             psid: yd[d.rz],
             betad: get(d.ry, yd),
-            kappa: self.kappa(ctx),
+            kappa: 0.0,
+            half_gauge: [0.0; 2],
         };
         // Rail irregularities: the wheelset moves relative to the mean of its rails (alignment,
-        // vertical profile) and to their cross level; the gauge variation is not modelled here.
+        // vertical profile) and to their cross level; each wheel sees its own rail's gauge
+        // offset (`evaluate`).
         // The node's y and rz are measured in the vehicle frame, from the track tangent at the
         // frame's origin (so that springs to a bogie frame at another position measure true
-        // deflections); relative to its own rails the wheelset at x = position on a curve of
-        // curvature κ is offset by -κ x²/2 and yawed by -κ x (small κ x).
+        // deflections). With κ0 the curvature at the origin and κ1 at x = position, taken linear
+        // in between (exact within a clothoid), the rails at x are turned by θ = x (κ0 + κ1)/2 and
+        // offset by x² (2 κ0 + κ1)/6 in that frame (small κ x). The frame turns at V κ0, so the
+        // wheelset's lateral velocity relative to its rails is y' + V (κ0 x - θ).
         let x = self.position;
-        q.y -= 0.5 * q.kappa * x * x;
-        q.psi -= q.kappa * x;
+        let [k0, k1] = self.kappa(ctx);
+        q.kappa = k0;
+        q.y -= 0.5 * k1 * x * x + (k0 - k1) * x * x / 3.0;
+        q.psi -= k1 * x + 0.5 * (k0 - k1) * x;
+        q.yd += ctx.speed * 0.5 * (k0 - k1) * x;
         if let Some(r) = ctx.rails_at(self.position) {
             let (l, rr) = (r.left, r.right);
             let gauge = 2.0 * self.l0;
@@ -291,39 +317,44 @@ impl Wheelset {
             q.zd -= 0.5 * (l.vertical[1] + rr.vertical[1]);
             q.phi -= (l.vertical[0] - rr.vertical[0]) / gauge;
             q.phid -= (l.vertical[1] - rr.vertical[1]) / gauge;
+            q.half_gauge = [
+                0.5 * (l.lateral[0] - rr.lateral[0]),
+                0.5 * (l.lateral[1] - rr.lateral[1]),
+            ];
         }
         q
     }
 
-    /// Curvature of the track under the wheelset (the `curvature` parameter without a track).
-    fn kappa(&self, ctx: &EvalCtx) -> f64 {
+    /// Curvature of the track at the frame's origin and under the wheelset (the `curvature`
+    /// parameter for both without a track).
+    fn kappa(&self, ctx: &EvalCtx) -> [f64; 2] {
         if ctx.track.is_some() {
-            ctx.curvature_at(self.position)[0]
+            let k1 = ctx.curvature_at(self.position)[0];
+            if self.position == 0.0 {
+                [k1, k1]
+            } else {
+                [ctx.curvature_at(0.0)[0], k1]
+            }
         } else {
-            self.curvature
+            [self.curvature; 2]
         }
     }
 
-    /// Normal force at point `cp` (index `k`: 0 tread, 1 flange) of side `s`.
-    fn normal_force(
-        &self,
-        s: f64,
-        k: usize,
-        cp: &ContactPoint,
-        rise: f64,
-        roll: f64,
-        q: &Kin,
-    ) -> f64 {
-        let (sd, cd) = cp.angle.sin_cos();
-        let _ = sd;
-        let va = (rise + s * cp.lateral * roll) - (q.z + s * cp.lateral * q.phi);
+    /// Normal force at point `cp` (index `k`: 0 tread, 1 flange) of wheel `w`; `slope` is
+    /// d/dy of the point's rigid-contact approach (for the approach rate).
+    fn normal_force(&self, w: &Wheel, k: usize, cp: &ContactPoint, slope: f64, q: &Kin) -> f64 {
+        let s = w.s;
+        let cd = cp.angle.cos();
+        let va = (w.rise + s * cp.lateral * w.roll) - (q.z + s * cp.lateral * q.phi);
         let p = va * cd - cp.gap;
         match self.normal {
             Normal::Static { load } if k == 0 => load / cd,
             _ if p <= 0.0 => 0.0,
             Normal::Static { .. } => self.flange_law(cp, p),
             Normal::Elastic { .. } => {
-                let rate = -(q.zd + s * cp.lateral * q.phid) * cd;
+                // dp/dt: the geometry's change with the lateral motion (a flange closing, the
+                // rolling-contact roll) and the wheel's own heave and roll.
+                let rate = slope * w.yd - (q.zd + s * cp.lateral * q.phid) * cd;
                 let law = if k == 1 {
                     self.flange_law(cp, p)
                 } else {
@@ -376,18 +407,17 @@ impl Wheelset {
     }
 
     /// One contact point: normal force, creepages, creep forces, track-frame forces.
-    #[allow(clippy::too_many_arguments)]
     fn point(
         &self,
         v: f64,
-        s: f64,
+        w: &Wheel,
         k: usize,
         cp: &ContactPoint,
-        rise: f64,
-        roll: f64,
+        slope: f64,
         q: &Kin,
     ) -> PointResult {
-        let n = self.normal_force(s, k, cp, rise, roll, q);
+        let s = w.s;
+        let n = self.normal_force(w, k, cp, slope, q);
         let kappa = q.kappa;
         let (sd, cd) = cp.angle.sin_cos();
         let mut r = PointResult {
@@ -398,7 +428,7 @@ impl Wheelset {
             let omega = v / self.r0 + q.betad;
             let yaw = q.psid + v * kappa;
             r.xi = (v - s * cp.lateral * yaw - cp.radius * omega) / v;
-            r.eta = ((q.yd + cp.radius * q.phid - v * q.psi) * cd
+            r.eta = ((w.yd + cp.radius * q.phid - v * q.psi) * cd
                 + s * (q.zd + s * cp.lateral * q.phid) * sd)
                 / v;
             r.phi = if self.spin {
@@ -426,16 +456,62 @@ impl Wheelset {
 
     fn evaluate(&self, ctx: &EvalCtx, y: &[f64], yd: &[f64]) -> Eval {
         let q = self.kin(ctx, y, yd);
-        let g = self.geo.at(q.y);
+        // Each wheel reads the geometry at its displacement from its own rail (a gauge
+        // variation moves the rails apart); without one both are the one lookup at y.
+        let [hg, hgd] = q.half_gauge;
+        let ys = [q.y - hg, q.y + hg];
+        let gl = self.geo.at(ys[0]);
+        let gr = if hg == 0.0 { gl } else { self.geo.at(ys[1]) };
+        let wheels = [
+            Wheel {
+                s: 1.0,
+                yd: q.yd - hgd,
+                rise: gl.rise,
+                roll: gl.roll,
+            },
+            Wheel {
+                s: -1.0,
+                yd: q.yd + hgd,
+                rise: gr.rise,
+                roll: gr.roll,
+            },
+        ];
         let mut out = Eval {
-            geo: [g.left, g.right],
+            geo: [gl.left, gr.right],
             y_rel: q.y,
             ..Default::default()
         };
-        for (w, s) in [(0usize, 1.0f64), (1, -1.0)] {
+        // The approach's slope in y, by a forward difference of the geometry (only where
+        // normal damping needs the approach rate).
+        let mut slopes = [[0.0; 2]; 2];
+        if self.normal_damping > 0.0 && matches!(self.normal, Normal::Elastic { .. }) {
+            let h = 1e-7 * self.l0;
+            let al = self.geo.at(ys[0] + h);
+            let ar = if hg == 0.0 {
+                al
+            } else {
+                self.geo.at(ys[1] + h)
+            };
+            for (w, (side, rise, roll)) in
+                [(al.left, al.rise, al.roll), (ar.right, ar.rise, ar.roll)]
+                    .into_iter()
+                    .enumerate()
+            {
+                let wh = &wheels[w];
+                for k in 0..2 {
+                    if let (Some(a), Some(b)) = (out.geo[w][k], side[k]) {
+                        slopes[w][k] = (approach(wh.s, &b, rise, roll)
+                            - approach(wh.s, &a, wh.rise, wh.roll))
+                            / h;
+                    }
+                }
+            }
+        }
+        for (w, wh) in wheels.iter().enumerate() {
+            let s = wh.s;
             for k in 0..2 {
                 let Some(cp) = out.geo[w][k] else { continue };
-                let r = self.point(ctx.speed, s, k, &cp, g.rise, g.roll, &q);
+                let r = self.point(ctx.speed, wh, k, &cp, slopes[w][k], &q);
                 out.points[w][k] = r;
                 let (sd, cd) = cp.angle.sin_cos();
                 // At (0, s l, -r) from the centre: M = r_vec x F + Mn n.
