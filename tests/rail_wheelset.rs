@@ -565,3 +565,87 @@ fn static_start_sinks_a_wheelset_by_hertz_closed_form() {
         assert!(drift < 1e-6 * delta, "drift {drift}");
     }
 }
+
+/// A gauge irregularity reaches each wheel: with the gauge narrowed by g (each rail |g|/2
+/// closer to the centre) a centred wheelset sits |g|/2 toward the flange on BOTH wheels, so on
+/// the linear geometry both rolling radii are r0 + λ |g|/2, both longitudinal creepages
+/// -λ |g|/(2 r0), and once |g|/2 passes the clearance c both flanges carry
+/// k (λ |g|/2 cos δf - (c - |g|/2) sin δf) (each wheel's rolling-contact roll λ y/l0 lifts it by
+/// λ |g|/2). On the profile pair both tread contact points move toward the flange, as the
+/// contact table at ±|g|/2 puts them. (Before, the gauge variation was not applied to the
+/// wheelset at all.)
+#[test]
+fn a_gauge_narrowing_moves_both_wheels_toward_their_flanges() {
+    let (lambda, c, k, delta) = (0.2, 0.003, 2.0e7, 1.2f64);
+    let model = |g: f64, extra: Value| {
+        let mut ws = json!({"type": "wheelset", "name": "w", "node": "ws", "conicity": lambda,
+            "r0": R0, "l0": L0, "wheel_load": Q, "creep_coefficients": [F11, F22, F23, F33],
+            "saturation": "linear", "flange": {"clearance": c, "angle": delta, "stiffness": k}});
+        for (key, val) in extra.as_object().unwrap() {
+            ws[key] = val.clone();
+        }
+        json!({
+            "units": "SI",
+            "nodes": [{"name": "ws", "components": ["y", "rz"]}],
+            "elements": [{"type": "mass", "node": "ws", "mass": M, "inertia": [0.0, 0.0, IZ]}, ws],
+            "roughness": [{"type": "table_x", "name": "g", "points": [[-1.0e4, g], [1.0e4, g]]}],
+            "track": {"segments": [{"type": "tangent", "length": 1.0e4}],
+                      "irregularities": {"gauge": "g"}},
+            "options": {"integrator": {"method": "rk4"}, "step": 1.0e-4, "end_time": 1.0e-3, "speed": 20.0},
+            "outputs": {"interval": 1.0e-3, "channels": ["w.left_radius", "w.right_radius", "w.left_xi",
+                        "w.right_xi", "w.left_flange_n", "w.right_flange_n", "w.left_contact_y",
+                        "w.right_contact_y"]}
+        })
+    };
+    let first = |r: &Recording, n: &str| col(r, n)[0];
+    for g in [-0.004, -0.008] {
+        let r = run(&model(g, json!({})));
+        let half = -g / 2.0;
+        for side in ["left", "right"] {
+            let radius = first(&r, &format!("w.{side}_radius"));
+            assert!(
+                (radius - (R0 + lambda * half)).abs() < 1e-12,
+                "{g} {side}: {radius}"
+            );
+            let xi = first(&r, &format!("w.{side}_xi"));
+            assert!(
+                (xi + lambda * half / R0).abs() < 1e-12,
+                "{g} {side}: ξ {xi}"
+            );
+            let n = first(&r, &format!("w.{side}_flange_n"));
+            let p = lambda * half * delta.cos() - (c - half) * delta.sin();
+            let want = if p > 0.0 { k * p } else { 0.0 };
+            assert!(
+                (n - want).abs() < 1e-6 * (k * c),
+                "{g} {side}: flange {n} vs {want}"
+            );
+        }
+    }
+    // The profile pair (S1002 on 60E1): each tread point where the table puts a wheelset offset
+    // by |g|/2 toward that wheel's flange, both moved inward from the centred position.
+    let g = -0.004;
+    let centred = run(&model(0.0, json!({"profiles": {}})));
+    let narrow = run(&model(g, json!({"profiles": {}})));
+    let (l0c, r0c) = (
+        first(&centred, "w.left_contact_y"),
+        first(&centred, "w.right_contact_y"),
+    );
+    let (l, r) = (
+        first(&narrow, "w.left_contact_y"),
+        first(&narrow, "w.right_contact_y"),
+    );
+    assert!(
+        l < l0c - 1e-4 && r > r0c + 1e-4,
+        "left {l0c} -> {l}, right {r0c} -> {r}"
+    );
+    // Offsetting the wheelset itself by +|g|/2 on the nominal gauge puts the left wheel where the
+    // narrowing does (relative to its rail, which moved by g/2).
+    let mut shifted = model(0.0, json!({"profiles": {}}));
+    shifted["initial"] = json!({"type": "values", "displacements": {"ws.y": -g / 2.0}});
+    let s = run(&shifted);
+    let (a, b) = (first(&s, "w.left_radius"), first(&narrow, "w.left_radius"));
+    assert!(
+        (a - b).abs() < 1e-12,
+        "left wheel: shifted {a} vs narrowed {b}"
+    );
+}
