@@ -649,3 +649,64 @@ fn a_gauge_narrowing_moves_both_wheels_toward_their_flanges() {
         "left wheel: shifted {a} vs narrowed {b}"
     );
 }
+
+/// The creepages in a clothoid (dκ/ds = 1/(L R)) of a wheelset at rest in the vehicle frame
+/// (y = ψ = 0) a distance x ahead of the frame's origin. The frame turns at V κ0 (κ0 the
+/// curvature at the origin, κ1 = κ0 + x/(L R) at the wheelset); the wheelset's rails there are
+/// turned by θ = x (κ0 + κ1)/2 and offset by y_r = x² (2 κ0 + κ1)/6 (the exact integrals of a
+/// linear curvature). So, each term alone (δ = 0, no spin DOF):
+/// - lateral: the wheelset moves across its rails at V κ0 x - V θ and is yawed -θ against
+///   them, η = κ0 x (not κ1 x);
+/// - spin: the absolute yaw rate over V, φ = κ0;
+/// - longitudinal, conicity 0: ξ = -s l0 κ0 (the frame's yaw rate at the contact's lever);
+///   conicity λ: also the rolling-radius term -s λ (-y_r)/r0 of the offset.
+/// (Contact angles held at 0: ε = 0.) Before, κ1 was taken for the frame's rotation, θ = κ1 x and
+/// y_r = κ1 x²/2.
+#[test]
+fn creepages_in_a_transition_follow_the_frames_rotation() {
+    let (radius, length, x) = (500.0, 200.0, 10.0);
+    // The origin 50 m into the transition.
+    let k0 = 50.0 / (length * radius);
+    let k1 = (50.0 + x) / (length * radius);
+    for lambda in [0.0, 0.2] {
+        let model = json!({
+            "units": "SI",
+            "nodes": [{"name": "ws", "components": ["y", "rz"]}],
+            "elements": [
+                {"type": "mass", "node": "ws", "mass": M, "inertia": [0.0, 0.0, IZ]},
+                {"type": "wheelset", "name": "w", "node": "ws", "conicity": lambda, "r0": R0,
+                 "l0": L0, "wheel_load": Q, "creep_coefficients": [F11, F22, F23, F33],
+                 "saturation": "linear", "position": x, "contact_angle_parameter": 0.0}
+            ],
+            "track": {"start": -150.0, "segments": [
+                {"type": "tangent", "length": 100.0},
+                {"type": "transition", "length": length},
+                {"type": "curve", "length": 1000.0, "radius": radius}]},
+            "options": {"integrator": {"method": "rk4"}, "step": 1.0e-4, "end_time": 1.0e-3, "speed": 20.0},
+            "outputs": {"interval": 1.0e-3, "channels": ["w.left_xi", "w.right_xi", "w.left_eta",
+                        "w.right_eta", "w.left_spin", "w.right_spin"]}
+        });
+        let r = run(&model);
+        let first = |n: &str| col(&r, n)[0];
+        let y_r = x * x * (2.0 * k0 + k1) / 6.0;
+        for (side, s) in [("left", 1.0), ("right", -1.0)] {
+            let eta = first(&format!("w.{side}_eta"));
+            assert!(
+                (eta - k0 * x).abs() < 1e-12,
+                "λ {lambda} {side}: η {eta} vs {}",
+                k0 * x
+            );
+            let spin = first(&format!("w.{side}_spin"));
+            assert!(
+                (spin - k0).abs() < 1e-12,
+                "λ {lambda} {side}: φ {spin} vs {k0}"
+            );
+            let xi = first(&format!("w.{side}_xi"));
+            let want = -s * L0 * k0 - s * lambda * (-y_r) / R0;
+            assert!(
+                (xi - want).abs() < 1e-12,
+                "λ {lambda} {side}: ξ {xi} vs {want}"
+            );
+        }
+    }
+}

@@ -8,6 +8,9 @@
 //! Dynamics (2006), ch. 4: rows g = 0.1..1 for a/b ≤ 1 and for b/a ≤ 1, columns ν = 0, 0.25, 0.5.
 //! Between rows it is interpolated linearly in g, between the columns by the parabola through the
 //! three; outside 0.1 ≤ g the last row is held (wheel-rail ellipses have a/b in about 0.2..5).
+//! Checked (2026-12-15): all 180 values of C11, C22 and C23 equal Table E.3 as it is typed in
+//! Vollebregt and Kalker's CONTACT (github.com/eve70a/CONTACT, `src/m_hertz.f90`, `linrol`);
+//! C33 (not in that source) is checked against Kalker's asymptote for a/b -> 0 only (tests).
 //!
 //! The creep forces (on the wheel, from the rail) of the linear theory are then, with G the
 //! shear modulus: `Fx = -G a b C11 ξ`, `Fy = -G a b C22 η - G (ab)^1.5 C23 φ`,
@@ -264,6 +267,31 @@ mod tests {
             assert!((c[1] / (PI * PI / 4.0) - 1.0).abs() < 0.03, "C22 {c:?}");
             let c33 = PI * PI / (16.0 * (1.0 - nu) * 0.1);
             assert!((c[3] / c33 - 1.0).abs() < 0.06, "C33 {c:?} vs {c33}");
+            // The other end, b/a = g -> 0 (Kalker 1990, as CONTACT's `linrol` gives them), with
+            // L = ln(16/g²): C11 = 2π/((L - 2ν) g) (1 + (3 - ln 4)/(L - 2ν)),
+            // C22 = 2π/g (1 + (1-ν)(3 - ln 4)/((1-ν)L + 2ν)) / ((1-ν)L + 2ν),
+            // C23 = 2π/(3 g^1.5 ((1-ν)L - 2 + 4ν)); the b/a = 0.1 row is within 5 % of them.
+            let g = 0.1f64;
+            let l = (16.0 / (g * g)).ln();
+            let k = 3.0 - 4f64.ln();
+            let c = coefficients(1.0 / g, nu);
+            let c11 = 2.0 * PI / ((l - 2.0 * nu) * g) * (1.0 + k / (l - 2.0 * nu));
+            let d = (1.0 - nu) * l + 2.0 * nu;
+            let c22 = 2.0 * PI / g * (1.0 + (1.0 - nu) * k / d) / d;
+            let c23 = 2.0 * PI / (3.0 * g.powf(1.5) * ((1.0 - nu) * l - 2.0 + 4.0 * nu));
+            for (got, want) in [(c[0], c11), (c[1], c22), (c[2], c23)] {
+                assert!(
+                    (got / want - 1.0).abs() < 0.05,
+                    "b/a 0.1, ν {nu}: {c:?} vs {want}"
+                );
+            }
+            // And C23 for a/b -> 0: π √g/(3 (1-ν)) (1 + ν (ln(16/g) - 5)), within 7 % at 0.1.
+            let c = coefficients(g, nu);
+            let c23 = PI * g.sqrt() / (3.0 * (1.0 - nu)) * (1.0 + nu * ((16.0 / g).ln() - 5.0));
+            assert!(
+                (c[2] / c23 - 1.0).abs() < 0.07,
+                "a/b 0.1, ν {nu}: {c:?} vs {c23}"
+            );
         }
         // At ν = 0 Kalker's theory gives C11 = C22 for every ellipse.
         for g in [0.15, 0.55, 1.0, 2.5, 7.0] {
