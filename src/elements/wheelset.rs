@@ -11,14 +11,17 @@
 //!
 //! # Creepages (per contact point, signs and frames of `crate::rail`)
 //! With the forward speed V, s = +1 on the left wheel and -1 on the right, the point's rolling
-//! radius r, distance l from the centre and contact angle δ, the track curvature κ (+ for a curve
-//! to the left) and Ω = V/r0 + β':
+//! radius r, distance l from the centre and contact angle δ, the track curvature κ at the frame's
+//! origin (+ for a curve to the left; the frame turns at V κ) and Ω = V/r0 + β':
 //! - longitudinal `ξ = (V - s l (ψ' + V κ) - r Ω) / V`;
 //! - lateral (in the contact plane) `η = ((y' + r φ' - V ψ) cos δ + s (z' + s l φ') sin δ) / V`;
 //! - spin `φs = ((ψ' + V κ) cos δ - s Ω sin δ) / V`.
 //!
 //! y and ψ are measured in the vehicle frame, from the track tangent at the frame's origin; a
-//! wheelset at `position` x reads its rails at x, offset by κ x²/2 and turned by κ x.
+//! wheelset at `position` x reads its rails at x, offset by x² (2κ0 + κ1)/6 and turned by
+//! θ = x (κ0 + κ1)/2 (κ0 at the origin, κ1 at x, linear in between: exact in a clothoid), and
+//! moves across them at y' + V (κ0 x - θ). Each wheel reads the geometry at its own offset
+//! from its rail (a gauge variation g puts the rails at ±g/2).
 //!
 //! For the linear geometry (δ = 0, no z, rx, ry) these are Wickens's `ξ = -s(λ y/r0 + l0 ψ'/V
 //! + l0 κ)` and `η = y'/V - ψ`, so the textbook wheelset comes out exactly.
@@ -31,7 +34,8 @@
 //! gravitational stiffness and is applied only with `gravitational_stiffness`; a flange carries
 //! its stiffness times its penetration −gap. Elastic (z and rx): each point's approach p from the
 //! geometry (`crate::rail`) gives `N = C_H p^1.5` (Hertz) or the flange stiffness times p, plus
-//! `normal_damping` times the approach rate while in contact; N >= 0 (wheel lift).
+//! `normal_damping` times the approach rate while in contact (the wheel's heave and roll rates
+//! and the geometry's change with y, e.g. a flange gap closing); N >= 0 (wheel lift).
 
 use super::{finite, non_negative, positive, BuildCtx, ChannelSpec, Element, ElementSpec, EvalCtx};
 use crate::error::ModelError;
