@@ -660,6 +660,7 @@ fn a_gauge_narrowing_moves_both_wheels_toward_their_flanges() {
 /// - spin: the absolute yaw rate over V, φ = κ0;
 /// - longitudinal, conicity 0: ξ = -s l0 κ0 (the frame's yaw rate at the contact's lever);
 ///   conicity λ: also the rolling-radius term -s λ (-y_r)/r0 of the offset.
+///
 /// (Contact angles held at 0: ε = 0.) Before, κ1 was taken for the frame's rotation, θ = κ1 x and
 /// y_r = κ1 x²/2.
 #[test]

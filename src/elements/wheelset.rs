@@ -513,9 +513,9 @@ impl Wheelset {
         }
         for (w, wh) in wheels.iter().enumerate() {
             let s = wh.s;
-            for k in 0..2 {
+            for (k, &slope) in slopes[w].iter().enumerate() {
                 let Some(cp) = out.geo[w][k] else { continue };
-                let r = self.point(ctx.speed, wh, k, &cp, slopes[w][k], &q);
+                let r = self.point(ctx.speed, wh, k, &cp, slope, &q);
                 out.points[w][k] = r;
                 let (sd, cd) = cp.angle.sin_cos();
                 // At (0, s l, -r) from the centre: M = r_vec x F + Mn n.
