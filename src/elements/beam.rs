@@ -258,6 +258,29 @@ impl Element for Beam {
             }
         }
     }
+    fn linear(&self, gravity: f64, _steady: bool) -> Option<super::LinearForce> {
+        // f_r = s_r fl_r with fl = -K (u + beta u') + load, u_c = s_c Y_i(c).
+        let mut out = super::LinearForce::default();
+        let l = self.length;
+        let load = self.plane == Plane::Xz && gravity != 0.0 && self.mass_per_length != 0.0;
+        let ql = -self.mass_per_length * gravity * l;
+        for (r, dr) in self.loc.iter().enumerate() {
+            let Some((i, si)) = *dr else { continue };
+            for (c, dc) in self.loc.iter().enumerate() {
+                let Some((j, sj)) = *dc else { continue };
+                let kij = si * self.k[r][c] * sj;
+                out.k.push((i, j, kij));
+                if self.beta != 0.0 {
+                    out.d.push((i, j, kij * self.beta));
+                }
+            }
+            if load {
+                out.f0
+                    .push((i, si * ql * [0.5, l / 12.0, 0.5, -l / 12.0][r]));
+            }
+        }
+        Some(out)
+    }
     fn channels(&self) -> Vec<ChannelSpec> {
         let n = &self.name;
         vec![

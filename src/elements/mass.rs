@@ -179,6 +179,17 @@ impl Element for Mass {
             f[i] += inertia * a * dphi;
         }
     }
+    fn linear(&self, gravity: f64, steady: bool) -> Option<super::LinearForce> {
+        // Off a curved track at constant speed only the weight acts (see `add_forces`).
+        if !steady {
+            return None;
+        }
+        let mut out = super::LinearForce::default();
+        if let Some((i, m)) = self.z {
+            out.f0.push((i, -m * gravity));
+        }
+        Some(out)
+    }
     fn channels(&self) -> Vec<ChannelSpec> {
         if !self.frame.on_track {
             return Vec::new();

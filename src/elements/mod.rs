@@ -179,6 +179,44 @@ pub trait Element: Send + Sync + std::fmt::Debug {
     /// Model Exchange host locates the switch as a state event. Pushes
     /// [`Element::n_event_indicators`] values.
     fn event_indicators(&self, _ctx: &EvalCtx, _y: &[f64], _yd: &[f64], _out: &mut Vec<f64>) {}
+    /// The element's force as a [`LinearForce`] when it is one for the whole run, so that the
+    /// system can reduce it once (`C^T K C`) instead of evaluating it at every right-hand side.
+    /// `steady`: straight track at constant speed (`ctx.track` is `None` and `ctx.accel` 0 at
+    /// every time); `gravity` as in [`EvalCtx`]. It must equal [`Element::add_forces`] up to
+    /// rounding (tests/linear_part.rs). `None` (the default): evaluated at every time.
+    fn linear(&self, _gravity: f64, _steady: bool) -> Option<LinearForce> {
+        None
+    }
+}
+
+/// A force linear in (Y, Y') with constant coefficients over full DOFs:
+/// `f = f0 - K Y - D Y'`, K and D as `(i, j, value)` terms (repeats add).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LinearForce {
+    pub k: Vec<(usize, usize, f64)>,
+    pub d: Vec<(usize, usize, f64)>,
+    pub f0: Vec<(usize, f64)>,
+}
+
+impl LinearForce {
+    /// A tension `k e + c e' + preload` along the functional `e` (acting as `-T grad e`).
+    pub fn connector(e: &connector::Lin, k: f64, c: f64, preload: f64) -> LinearForce {
+        let mut out = LinearForce::default();
+        for &(i, wi) in &e.terms {
+            for &(j, wj) in &e.terms {
+                if k != 0.0 {
+                    out.k.push((i, j, k * wi * wj));
+                }
+                if c != 0.0 {
+                    out.d.push((i, j, c * wi * wj));
+                }
+            }
+            if preload != 0.0 {
+                out.f0.push((i, -preload * wi));
+            }
+        }
+        out
+    }
 }
 
 /// Geometry of a modal span: what a guideway line needs to place contact points on it.

@@ -150,6 +150,21 @@ impl Element for Span {
             }
         }
     }
+    fn linear(&self, gravity: f64, _steady: bool) -> Option<super::LinearForce> {
+        let mut out = super::LinearForce::default();
+        let weight = self.self_weight && gravity != 0.0;
+        for &(i, ww, cw, one_minus_cos, npi) in &self.table {
+            out.k.push((i, i, self.modal_mass * ww));
+            out.d.push((i, i, self.modal_mass * cw));
+            if weight {
+                out.f0.push((
+                    i,
+                    -self.mass_per_length * gravity * self.length * one_minus_cos / npi,
+                ));
+            }
+        }
+        Some(out)
+    }
     fn span(&self) -> Option<SpanInfo> {
         Some(SpanInfo {
             length: self.length,

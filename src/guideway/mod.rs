@@ -196,6 +196,11 @@ impl Motion {
         Motion { speed, table: None }
     }
 
+    /// True at constant speed (no speed table): the acceleration is 0 at every time.
+    pub fn is_constant(&self) -> bool {
+        self.table.is_none()
+    }
+
     /// The motion of `options` (`speed`, or `speed_table` read relative to `base_dir`), checked
     /// (errors at `$.options.speed_table` in `file`).
     pub fn from_options(

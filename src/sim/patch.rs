@@ -241,8 +241,17 @@ mod tests {
             {"name": "amp", "path": "roughness.road_profile.amplitude", "tunable": true}
         ]);
         let p2 = example("problem2_elevated_guideway.json");
+        // A suspension spring between car nodes: reduced once into the constant linear part,
+        // which the patch must form again (src/system/linear.rs).
+        let mut p2s = p2.clone();
+        p2s["fmi"]["parameters"]
+            .as_array_mut()
+            .unwrap()
+            .push(serde_json::json!(
+                {"name": "k_susp", "path": "elements.front_left_suspension.k", "tunable": true}
+            ));
         let qt = [0.2, 0.3, 0.02];
-        let cases: [(&Value, &str, f64, [f64; 3], bool); 9] = [
+        let cases: [(&Value, &str, f64, [f64; 3], bool); 10] = [
             (&qc, "c_susp", 900.0, qt, true),            // damping
             (&more, "m_body", 300.0, qt, true),          // mass: refactor
             (&more, "k_tire", 2.0e5, qt, true),          // stiffness, by index
@@ -252,6 +261,7 @@ mod tests {
             (&sine, "amp", 0.02, qt, true), // roughness amplitude
             (&more, "v", 25.0, qt, false),  // speed: rebuilds
             (&p2, "tire_k", 1.3 * 3.5e6, [0.05, 0.08, 0.01], true), // problem 2's tire
+            (&p2s, "k_susp", 1.5 * 220.0, [0.05, 0.08, 0.01], true), // and its suspension
         ];
         for (model, name, value, t, patched) in cases {
             let (a, ra) = trace(model, name, value, How::Patch, t);

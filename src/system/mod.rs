@@ -27,6 +27,7 @@ pub mod banded;
 pub mod build;
 pub mod ids;
 pub mod inputs;
+mod linear;
 pub mod mass;
 pub mod stability;
 pub mod statics;
@@ -45,6 +46,7 @@ use crate::model::table::Table;
 use crate::model::Arg;
 use crate::model::TimeFunction;
 use crate::units::UnitSystem;
+use linear::LinearPart;
 use mass::{MassSolver, Row};
 use std::sync::Arc;
 
@@ -203,6 +205,10 @@ struct Workspace {
     /// a copy on every evaluation for nothing.
     memo: Option<AccelMemo>,
     keep_memo: bool,
+    /// The constant linear part, reduced once per structure (dropped by a patched element).
+    linear: Option<LinearPart>,
+    /// Evaluate every element by the generic path (the reference the tests compare with).
+    generic_only: bool,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -499,6 +505,11 @@ impl Workspace {
     /// Full Y, Y' and Ybar'' (the part of Y'' without C Yc'') from Yc, Yc', after `frame`.
     /// Each contact point's value is formed once; a DOF that is a plain `Yc[j]` is copied.
     fn expand(&mut self, st: &Structure, q: &[f64], v: &[f64]) {
+        self.expand_plan(st, &st.plan, q, v)
+    }
+
+    /// [`Workspace::expand`] of the DOFs in `plan` only (the others keep what they held).
+    fn expand_plan(&mut self, st: &Structure, plan: &[Step], q: &[f64], v: &[f64]) {
         let n = st.dofs.len();
         for cf in &mut self.contacts {
             cf.val = cf.value(q, v);
@@ -508,7 +519,7 @@ impl Workspace {
         self.ybar.resize(n, 0.0);
         let (y, yd, ybar) = (&mut self.y, &mut self.yd, &mut self.ybar);
         let (contacts, funcs, inputs) = (&self.contacts, &self.funcs, &self.inputs);
-        for step in &st.plan {
+        for step in plan {
             match *step {
                 Step::Run { i, j, len } => {
                     // `0 + 1 * x` as the general sum forms it (+0 for -0).
@@ -536,14 +547,20 @@ impl Workspace {
         })
     }
 
-    /// The full force vector F + G - D Y' - K Y at the expanded state (into `f`).
-    fn forces(&mut self, st: &Structure, t: f64) {
+    /// The generic part of the force vector F + G - D Y' - K Y at the expanded state (into
+    /// `f`, zero first at the DOFs of `lin.plan`, the only ones it writes).
+    fn forces(&mut self, st: &Structure, lin: &LinearPart, t: f64) {
         let n = st.dofs.len();
         let ctx = st.ctx(t);
-        self.f.clear();
         self.f.resize(n, 0.0);
-        for e in &st.elements {
-            e.add_forces(&ctx, &self.y, &self.yd, &mut self.f);
+        for step in &lin.plan {
+            match *step {
+                Step::Run { i, len, .. } => self.f[i..i + len].fill(0.0),
+                Step::Dof(i) => self.f[i] = 0.0,
+            }
+        }
+        for &k in &lin.generic {
+            st.elements[k].add_forces(&ctx, &self.y, &self.yd, &mut self.f);
         }
         for ef in &st.forces {
             ef.lin.scatter(ef.history.eval(t), &mut self.f);
@@ -556,7 +573,12 @@ impl Workspace {
 
     /// `out += C^T g` (g over full DOFs).
     fn scatter_ct(&self, st: &Structure, g: &[f64], out: &mut [f64]) {
-        for step in &st.plan {
+        self.scatter_plan(&st.plan, st, g, out)
+    }
+
+    /// [`Workspace::scatter_ct`] of the DOFs in `plan` only (g is taken as 0 elsewhere).
+    fn scatter_plan(&self, plan: &[Step], st: &Structure, g: &[f64], out: &mut [f64]) {
+        for step in plan {
             let i = match *step {
                 Step::Run { i, j, len } => {
                     // `out[j] += 1 * g[i]`; a zero adds nothing (`out` is never -0 here).
@@ -585,17 +607,23 @@ impl Workspace {
         }
     }
 
-    /// `C^T (F - M Ybar'')` at (t, q, v), into `rhs`, after `frame(t)`.
+    /// `C^T (F - M Ybar'')` at (t, q, v), into `rhs`, after `frame(t)`: the constant linear
+    /// part as one sparse product, the rest by the generic path over the DOFs it needs.
     fn reduced_force(&mut self, st: &Structure, t: f64, q: &[f64], v: &[f64], rhs: &mut [f64]) {
-        self.expand(st, q, v);
-        self.forces(st, t);
+        let lin = match self.linear.take() {
+            Some(lin) => lin,
+            None => LinearPart::build(st, self.generic_only),
+        };
+        self.expand_plan(st, &lin.plan, q, v);
+        self.forces(st, &lin, t);
         let mut g = std::mem::take(&mut self.f);
         for &(i, j, m) in &st.ybar_terms {
             g[i] -= m * self.ybar[j];
         }
-        rhs.iter_mut().for_each(|r| *r = 0.0);
-        self.scatter_ct(st, &g, rhs);
+        lin.apply(q, v, rhs);
+        self.scatter_plan(&lin.plan, st, &g, rhs);
         self.f = g;
+        self.linear = Some(lin);
     }
 
     /// C(t) x into `out` (resized to the number of full DOFs).
@@ -889,6 +917,8 @@ impl System {
         } else {
             self.invalidate();
         }
+        // The reduced linear part was formed from the old element.
+        self.work.linear = None;
         let old = std::mem::replace(&mut self.st.elements[k], e);
         Ok(Replaced { old, mass_changed })
     }
@@ -934,10 +964,19 @@ impl System {
         self.work.memo = None;
     }
 
-    /// Invalidate the mass factorization too (after a structural change).
+    /// Invalidate the mass factorization and the reduced linear part too (after a structural
+    /// change).
     pub fn invalidate_all(&mut self) {
         self.invalidate();
         self.work.solver = None;
+        self.work.linear = None;
+    }
+
+    /// Evaluate every element's force at every time (`true`) instead of reducing the constant
+    /// linear part once: the reference path, equal up to rounding (tests/linear_part.rs).
+    pub fn set_generic_only(&mut self, on: bool) {
+        self.work.generic_only = on;
+        self.invalidate_all();
     }
 
     /// Full (Y, Y', Y'') at a state whose reduced acceleration is `a`.

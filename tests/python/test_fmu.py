@@ -208,6 +208,38 @@ def test_tunable_parameter_after_initialization(msd_fmu):
     a.close(), b.close()
 
 
+def test_tunable_stiffness_set_after_init_is_a_rebuilt_model_bit_for_bit(workdir):
+    """The spring is in the right-hand side's linear part, reduced once (src/system/linear.rs):
+    fmi2SetReal of its tunable k mid-run must reduce it again, exactly as a model rebuilt with
+    that k (a fresh instance given the state: it rebuilds for the state's parameters)."""
+    m = json.loads(json.dumps(MSD))
+    m["fmi"]["parameters"][0]["tunable"] = True
+    model = workdir / "msd_tunable_k.json"
+    model.write_text(json.dumps(m))
+    fmu = export(model, workdir)
+    patched = Slave(fmu, "patched").init()
+    patched.run(0.0, [0.01] * 30)
+    st = patched.s.getFMUstate()
+    before = patched.s.serializeFMUstate(st)
+    patched.s.freeFMUstate(st)
+    patched.s.setReal([patched.vr["k"]], [2.0 * K])  # patched in place
+    st = patched.s.getFMUstate()
+    blob = patched.s.serializeFMUstate(st)
+    patched.s.freeFMUstate(st)
+    za, _ = patched.run(0.3, [0.01] * 70)
+    runs = []
+    for b in (blob, before):
+        rebuilt = Slave(fmu, "rebuilt")  # fresh: builds the model for the state's k
+        st = rebuilt.s.deSerializeFMUstate(b)
+        rebuilt.s.setFMUstate(st)
+        runs.append(rebuilt.run(0.3, [0.01] * 70)[0])
+        rebuilt.s.freeFMUstate(st)
+        rebuilt.close()
+    assert za.tobytes() == runs[0].tobytes()
+    assert np.max(np.abs(za - runs[1])) > 1e-4, "k = 2 K differs from k = K"
+    patched.close()
+
+
 def test_input_derivative_extrapolates_a_ramp(msd_fmu):
     s = Slave(msd_fmu).init()
     slope = 50.0  # N/s, given once at t = 0 as value 0 and derivative 50
