@@ -20,8 +20,11 @@
 //! a general expansion; a contact point's span and modes are fixed between events and its shape
 //! values per time (one `sin_cos`, the higher modes by recurrence); the mass blocks are factored
 //! once per configuration, only those with moving rows at each time. After warm-up nothing is
-//! allocated (tests/alloc_rhs.rs). Cost on problem 2 (`scripts/rhs-cost`, instructions inside
-//! `accel` per call, 2026-12-15): 10,850 at fbd12dc, 5,483 on h-rhs.
+//! allocated (tests/alloc_rhs.rs). The elements linear with constant coefficients on constant
+//! rows of C are reduced once into `C^T K C`, `C^T D C` and a constant force (`linear`); only
+//! the others go through the expansion, forces and scatter. Cost on problem 2
+//! (`scripts/rhs-cost`, instructions inside `accel` per call, 2026-12-15): 10,850 at fbd12dc,
+//! 5,483 on h-rhs, 4,911 at 4380eab, 3,970 on h-linear.
 
 pub mod banded;
 pub mod build;
