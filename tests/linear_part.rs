@@ -132,5 +132,5 @@ fn every_linear_force_is_the_elements_own_force() {
         }
     }
     assert!(bad.is_empty(), "{}", bad.join("\n"));
-    assert!(linear > 20, "only {linear} linear elements in the examples");
+    assert!(linear > 10, "only {linear} linear elements in the examples");
 }

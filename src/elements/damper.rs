@@ -70,14 +70,6 @@ impl Element for Damper {
         let e = &self.conn.e;
         e.scatter(-self.c * e.eval(yd), f);
     }
-    fn linear(&self, _gravity: f64, _steady: bool) -> Option<super::LinearForce> {
-        Some(super::LinearForce::connector(
-            &self.conn.e,
-            0.0,
-            self.c,
-            0.0,
-        ))
-    }
     fn channels(&self) -> Vec<ChannelSpec> {
         let desc = format!("damper force in {}", self.conn.name);
         self.conn.channels(desc, None)

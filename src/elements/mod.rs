@@ -200,6 +200,9 @@ pub struct LinearForce {
 
 impl LinearForce {
     /// A tension `k e + c e' + preload` along the functional `e` (acting as `-T grad e`).
+    /// Not used by the connectors yet: `K Y` in place of `k e(Y)` loses the extension's
+    /// accuracy where the ends move far and stretch little (tests/limits.rs, the 20,000-DOF
+    /// chain); they need the tension form reduced (`e` over the reduced DOFs) instead.
     pub fn connector(e: &connector::Lin, k: f64, c: f64, preload: f64) -> LinearForce {
         let mut out = LinearForce::default();
         for &(i, wi) in &e.terms {

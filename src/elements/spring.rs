@@ -107,15 +107,6 @@ impl Element for Spring {
         let t = self.k * ey + self.c * eyd + self.preload;
         e.scatter(-t, f);
     }
-    fn linear(&self, _gravity: f64, _steady: bool) -> Option<super::LinearForce> {
-        let e = &self.conn.e;
-        Some(super::LinearForce::connector(
-            e,
-            self.k,
-            self.c,
-            self.preload,
-        ))
-    }
     fn channels(&self) -> Vec<ChannelSpec> {
         let desc = format!("tension (moment) in {}", self.conn.name);
         self.conn.channels(desc, Some(Motion::Deflection))

@@ -175,13 +175,6 @@ impl Element for TorsionRod {
             f[a] += t;
         }
     }
-    fn linear(&self, _gravity: f64, _steady: bool) -> Option<super::LinearForce> {
-        let mut e = super::connector::Lin::default();
-        e.terms.extend(self.b.map(|b| (b, 1.0)));
-        e.terms.extend(self.a.map(|a| (a, -1.0)));
-        let (k, c) = (self.k, self.k * self.beta);
-        Some(super::LinearForce::connector(&e, k, c, 0.0))
-    }
     fn channels(&self) -> Vec<ChannelSpec> {
         vec![
             ChannelSpec {

@@ -241,8 +241,8 @@ mod tests {
             {"name": "amp", "path": "roughness.road_profile.amplitude", "tunable": true}
         ]);
         let p2 = example("problem2_elevated_guideway.json");
-        // A suspension spring between car nodes: reduced once into the constant linear part,
-        // which the patch must form again (src/system/linear.rs).
+        // A suspension spring between car nodes (a connector, evaluated by the generic path:
+        // see `LinearForce::connector`), patched as the tire is.
         let mut p2s = p2.clone();
         p2s["fmi"]["parameters"]
             .as_array_mut()

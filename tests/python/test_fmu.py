@@ -209,9 +209,8 @@ def test_tunable_parameter_after_initialization(msd_fmu):
 
 
 def test_tunable_stiffness_set_after_init_is_a_rebuilt_model_bit_for_bit(workdir):
-    """The spring is in the right-hand side's linear part, reduced once (src/system/linear.rs):
-    fmi2SetReal of its tunable k mid-run must reduce it again, exactly as a model rebuilt with
-    that k (a fresh instance given the state: it rebuilds for the state's parameters)."""
+    """fmi2SetReal of a tunable k mid-run patches the spring in place, exactly as a model rebuilt
+    with that k (a fresh instance given the state: it rebuilds for the state's parameters)."""
     m = json.loads(json.dumps(MSD))
     m["fmi"]["parameters"][0]["tunable"] = True
     model = workdir / "msd_tunable_k.json"
