@@ -24,7 +24,7 @@
 //! rows of C are reduced once into `C^T K C`, `C^T D C` and a constant force (`linear`); only
 //! the others go through the expansion, forces and scatter. Cost on problem 2
 //! (`scripts/rhs-cost`, instructions inside `accel` per call, 2026-12-15): 10,850 at fbd12dc,
-//! 5,483 on h-rhs, 4,911 at 4380eab, 3,970 on h-linear.
+//! 5,483 on h-rhs, 4,911 at 4380eab, 4,186 on h-linear (spans and masses reduced).
 
 pub mod banded;
 pub mod build;
