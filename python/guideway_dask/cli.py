@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import subprocess
 import sys
 from typing import List, Optional
 
@@ -37,6 +38,8 @@ SWEEP_OPTIONS = [
                          help="Plotted x = first parameter * this (3.6 turns m/s into km/h)")),
     (["--x-label"], {}),
     (["--out", "-o"], dict(default="sweep")),
+    (["--report"], dict(action="store_true",
+                        help="Also write DIR/report.html (see `guideway report`)")),
 ]
 
 # `guideway sweep` options the Dask CLI does not take: it expands cases itself with them.
@@ -111,4 +114,11 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f.read(), end="")
     for f in res.files:
         print(f"wrote {f}")
+    if a.report:
+        # The same page as `guideway sweep --report`, written by the binary from the sweep folder.
+        r = subprocess.run([binary, "report", a.out], capture_output=True, text=True)
+        print(r.stdout, end="")
+        if r.returncode != 0:
+            print(r.stderr, end="", file=sys.stderr)
+            return 1
     return 0

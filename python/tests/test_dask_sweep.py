@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import struct
 import subprocess
@@ -73,6 +74,30 @@ def test_real_scheduler_gives_the_local_cases_csv(guideway_bin, cluster, tmp_pat
     assert got == local
     assert case_ids(got) == list(range(12))
     assert ",error,\"" in got, "the grid was meant to hold a failing case"
+
+
+def test_report_is_the_local_sweeps_report(guideway_bin, cluster, tmp_path):
+    """`--report` on the Dask sweep writes a report.html with the same plots as the local
+    `guideway sweep --report` of the same grid (the page is built by the binary from the sweep
+    folder, whose cases.csv is the same)."""
+    m = write_model(tmp_path, "bridge.json", bridge_model())
+    args = [m, "--param", "options.speed=20:30:5", *METRICS]
+    subprocess.run([guideway_bin, "sweep", *args, "--out", "local", "--jobs", "2", "--quiet",
+                    "--report"], cwd=tmp_path, check=True, capture_output=True)
+    p = run_dask_sweep(tmp_path, [*args, "--report"], "dask", ["--scheduler", cluster.address],
+                       guideway_bin)
+    assert p.returncode == 0, p.stderr
+    def data(out: str) -> dict:
+        page = (tmp_path / out / "report.html").read_text()
+        m = re.search(r'<script type="application/json" id="guideway-data">(.*?)</script>', page,
+                      re.S)
+        assert m, f"{out}/report.html holds no data block"
+        return json.loads(m.group(1))
+
+    local, dask = data("local"), data("dask")
+    # The plots (traces, limits, marks) are the same; the summary text says where each ran.
+    assert local["plots"] and dask["plots"] == local["plots"]
+    assert dask["cases"] == local["cases"] == 3
 
 
 def test_local_cluster_with_seeds(guideway_bin, tmp_path):
