@@ -19,8 +19,8 @@
 
 use super::dense::{Dense, Form};
 use super::{
-    adaptive_restart_at_event, default_err_old, smallest_step, Dynamics, History, Integrator,
-    State, Stats,
+    adaptive_restart_at_event, default_err_old, scaled_rms, smallest_step, Dynamics, History,
+    Integrator, State, Stats,
 };
 use crate::error::IntegratorError;
 
@@ -412,14 +412,9 @@ impl Dop853 {
         }
     }
 
-    /// RMS norm of `x / (atol + rtol |y|)` over the first-order state.
+    /// The error norm of both adaptive methods ([`scaled_rms`]) at this method's tolerances.
     fn norm(&self, y: &[f64], x: &[f64]) -> f64 {
-        let mut s = 0.0;
-        for (y, x) in y.iter().zip(x) {
-            let r = x / (self.atol + self.rtol * y.abs());
-            s += r * r;
-        }
-        (s / y.len().max(1) as f64).sqrt()
+        scaled_rms(y, x, self.atol, self.rtol)
     }
 
     /// Hairer's starting step (*Solving ODEs I*, II.4, p. 169) for order 8, with `k[0]` the

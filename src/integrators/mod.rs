@@ -63,6 +63,17 @@ pub trait Dynamics {
     }
 }
 
+/// RMS norm of `x / (atol + rtol |y|)` over a first-order state (Hairer, Norsett, Wanner,
+/// *Solving ODEs I*, II.4): the error measure that dormand_prince and dop853 share.
+pub(crate) fn scaled_rms(y: &[f64], x: &[f64], atol: f64, rtol: f64) -> f64 {
+    let mut s = 0.0;
+    for (y, x) in y.iter().zip(x) {
+        let r = x / (atol + rtol * y.abs());
+        s += r * r;
+    }
+    (s / y.len().max(1) as f64).sqrt()
+}
+
 /// The smallest step an adaptive method may take at time `t`: the user's `h_min`, but never
 /// below 10 ulp of `t` (below that, time would not advance).
 pub(crate) fn smallest_step(h_min: Option<f64>, t: f64) -> f64 {
